@@ -176,20 +176,58 @@ def start_lying(world: World, face_down: bool, yaw: float = 0.0, settle: float =
     return pose
 
 
+def _sole_corners(world: World) -> np.ndarray:
+    """World coordinates of the lower corners of the robot's foot (and toe) boxes."""
+    m, d = world.m, world.sim.d
+    L = world.sim.L
+    geoms = [g for g in np.concatenate([np.asarray(L.foot_geoms).reshape(-1),
+                                        np.asarray(L.toe_geoms).reshape(-1)]) if g >= 0]
+    signs = np.array([[a, b, c] for a in (-1, 1) for b in (-1, 1) for c in (-1, 1)], float)
+    out = []
+    for g in geoms:
+        box = d.geom_xpos[g] + (signs * m.geom_size[g]) @ d.geom_xmat[g].reshape(3, 3).T
+        out.append(box[np.argsort(box[:, 2])[:4]])  # the lower four corners
+    return np.concatenate(out)
+
+
 def start_pushed(world: World, face_down: bool, speed: float = 2.5, max_time: float = 3.0):
-    """Stand, get pushed (torso angular velocity), fall, and come to rest lying."""
+    """Stand, get pushed over, fall, and come to rest lying.
+
+    The push tips the whole standing robot, as one rigid body, about the front edge of its
+    soles (face down) or their back edge (face up): the torso gets an angular velocity of
+    `speed` rad/s about its left axis and the matching linear velocity (joint velocities
+    stay zero, so the feet roll over their edge instead of pressing into the floor; a bare
+    angular velocity on the free joint is absorbed by the foot contacts). The stand pose is
+    held while falling; the state is returned once the robot is fallen and at rest (or
+    after `max_time` s)."""
+    import mujoco
+
     sim = world.sim
     stand = stand_pose(world.body_type)
     ball = np.array([5.0, 5.0, 0.042]) if sim.L.has_ball else None
     sim.beam(np.array([[0.0, 0.0, 0.0]]), joint_q=stand[None], ball=ball)
     for _ in range(10):
         sim.step(stand)
-    rd = int(sim.L.root_dadr.reshape(-1)[0])
-    # free-joint angular velocity is in the body frame; the push is about the left axis (y)
-    sim.d.qvel[rd + 4] += speed if face_down else -speed
+    d = sim.d
+    mujoco.mj_forward(world.m, d)
+    ra, rd = int(sim.L.root_qadr.reshape(-1)[0]), int(sim.L.root_dadr.reshape(-1)[0])
+    fwd, left, _ = (np.asarray(a) for a in F.torso_axes(np.asarray(d.qpos[ra + 3:ra + 7])))
+    heading = np.array([fwd[0], fwd[1], 0.0]) / max(np.linalg.norm(fwd[:2]), 1e-9)
+    axis = np.array([-heading[1], heading[0], 0.0])  # the robot's left, horizontal
+    corners = _sole_corners(world)
+    along = corners @ heading
+    edge = corners[np.abs(along - (along.max() if face_down else along.min())) < 0.01]
+    pivot = edge.mean(axis=0)
+    pivot[2] = corners[:, 2].min()
+    w = (speed if face_down else -speed) * axis  # world frame
+    R = d.xmat[int(sim.L.torso_body.reshape(-1)[0])].reshape(3, 3)
+    d.qvel[:] = 0.0
+    d.qvel[rd:rd + 3] = np.cross(w, d.qpos[ra:ra + 3] - pivot)  # world-frame linear velocity
+    d.qvel[rd + 3:rd + 6] = R.T @ w  # body-frame angular velocity
+    mujoco.mj_forward(world.m, d)
     for _ in range(int(max_time / CYCLE)):
         obs = sim.step(stand)
-        if F.fallen(np.asarray(obs.torso_quat)) and np.linalg.norm(sim.d.qvel[rd:rd + 6]) < 0.3:
+        if F.fallen(np.asarray(obs.torso_quat)) and np.linalg.norm(d.qvel[rd:rd + 6]) < 0.3:
             break
     sim.t = 0.0
 
