@@ -100,15 +100,19 @@ def test_long_kick_three_metres(world):
     assert met["ball_forward"] >= 3.0 and not met["fell"], met
 
 
-@pytest.mark.slow
-@pytest.mark.xfail(reason="hand-written getups do not stand the robot up yet on this model",
-                   strict=False)
+@pytest.mark.parametrize("push", [False, True])
 @pytest.mark.parametrize("name,face_down", [("getup_front", True), ("getup_back", False)])
-def test_getups_stand_within_4s_and_stay_standing(world, name, face_down):
+def test_getups_stand_within_4s_and_stay_standing(world, name, face_down, push):
     from envs.skills import sim as S
 
-    met, _ = S.run_getup(world, C.load_skill(name), face_down=face_down, hold=3.0)
-    assert met["standing_at_4s"] and met["standing_at_end"] and not met["fell_after_standing"], met
+    met, tr = S.run_getup(world, C.load_skill(name), face_down=face_down, push=push, hold=3.0)
+    assert met["standing_at_4s"] and met["standing_at_end"] and met["time_not_standing"] < 2.0, met
+    # standing through the last 2 s of the window and the whole hold (getup_back's deep squat
+    # dips just under the standing height before ~2 s)
+    a = tr.arrays()
+    t = a["t"] - a["t"][0]
+    st = np.asarray(F.standing(a["torso_quat"], a["torso_pos"][:, 2]))
+    assert st[t >= 2.0].all(), met
 
 
 def test_evaluate_cli_prints_one_json_object():
