@@ -6,11 +6,18 @@ parameter's scale, zero = the layer's initial values). Each generation is
     z_pop = ask()                                   # evosax
     theta_pop = embed(base, open_idx, center + z_pop * scale)   # full vectors, clipped
     fitness = task.evaluate(theta_pop, key)         # one vmapped call over the population
-    tell(z_pop, -fitness)                           # evosax minimises: the one sign flip
+    tell(z_pop, -(fitness - penalty))               # evosax minimises: the one sign flip
 
 and the whole generation is one jitted function; ``run_epoch`` scans several generations
 inside one ``lax.scan`` between host callbacks (logging, checkpoints). Non-finite fitness
 (diverged physics) becomes the worst value, is counted, and never reaches the statistics.
+
+Bounds: a candidate outside the box is evaluated at its clipped point, so fitness is flat
+beyond a bound and nothing stops the search from drifting out there (measured on the H100
+getup run before this rule: CMA-ES step size 1.45 -> 5,400 in 200 generations, the mean
+parked far outside several bounds). The strategy is therefore told
+``fitness - bound_penalty * |z - z_clipped|^2`` (squared distance to the box in optimiser
+units); logged fitness stays the task's own.
 """
 from __future__ import annotations
 
@@ -27,7 +34,8 @@ from oll.params import Registry
 
 EvaluateFn = Callable[[jax.Array, jax.Array], tuple]  # (theta, key) -> (fitness, metrics)
 
-_OPTIMIZER_KEYS = {"strategy", "std_init", "std_min", "std_max", "checkpoint_every", "devices"}
+_OPTIMIZER_KEYS = {"strategy", "std_init", "std_min", "std_max", "bound_penalty",
+                   "checkpoint_every", "devices"}
 
 
 class OptimizerError(ValueError):
@@ -133,6 +141,10 @@ class LayerOptimizer:
         self.strategy, self.es_params = make_strategy(
             name, self.population, problem.dim, float(cfg.get("std_init", 1.0)), **extra)
         self.strategy_name = name
+        self.bound_penalty = float(cfg.get("bound_penalty", 1.0))
+        if not np.isfinite(self.bound_penalty) or self.bound_penalty < 0:
+            raise OptimizerError(f"bound_penalty must be a finite number >= 0, got "
+                                 f"{cfg.get('bound_penalty')!r}")
         self._evaluate = evaluate
         self._sharding = sharding if sharding is not None else population_sharding(
             cfg.get("devices", 1))
@@ -191,7 +203,10 @@ class LayerOptimizer:
         fitness = jnp.asarray(fitness, dtype=jnp.float32)
         finite = jnp.isfinite(fitness)
         clean = jnp.where(finite, fitness, -jnp.inf)  # worst possible, ranked last
-        es_state, _ = self.strategy.tell(k_tell, z, -clean, es_state, self.es_params)
+        outside = jnp.sum((z - self.problem.registry.from_units(
+            values, self.problem.open_idx, self.problem.center)) ** 2, axis=-1)
+        ranked = clean - self.bound_penalty * outside
+        es_state, _ = self.strategy.tell(k_tell, z, -ranked, es_state, self.es_params)
         i = jnp.argmax(clean)
         better = clean[i] > state.best_fitness
         n_ok = jnp.maximum(finite.sum(), 1)
@@ -204,6 +219,7 @@ class LayerOptimizer:
             "best_so_far": jnp.maximum(clean[i], state.best_fitness),
             "sigma": jnp.mean(jnp.asarray(sigma, dtype=jnp.float32)),
             "nonfinite": (~finite).sum().astype(jnp.int32),
+            "outside_bounds": (outside > 0).mean(),
         }
         for name, v in (task_metrics or {}).items():
             v = jnp.asarray(v, dtype=jnp.float32)

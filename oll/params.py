@@ -265,7 +265,7 @@ class Registry:
                         raise ParamError(f"{where}: unknown parameter {name!r}")
                     continue
                 i = self._index[name]
-                _check_bounds("theta", self.names, np.array([value]), self.lower[i:i + 1],
+                _check_bounds("theta", [name], np.array([value]), self.lower[i:i + 1],
                               self.upper[i:i + 1], f"{where}: value")
                 theta[i] = value
         return theta

@@ -68,14 +68,7 @@ def run_curriculum(curriculum: Curriculum, run_dir: str, seed: int = 0,
     if select not in ("mean", "best"):
         raise ValueError(f"select must be 'mean' or 'best', got {select!r}")
     reg = curriculum.registry
-    order = list(curriculum.order)
-    if layers:
-        unknown = [n for n in layers if n not in curriculum.layers]
-        if unknown:
-            raise CurriculumError(f"unknown layer(s) {unknown}; layers: {order}")
-        order = [n for n in order if n in set(layers)]
-    identity = {"curriculum": curriculum.fingerprint(), "seed": int(seed),
-                "layers": order, "registry_size": reg.size}
+    order, identity = _run_identity(curriculum, seed, layers)
     ckpt = Checkpointer(os.path.join(run_dir, "checkpoints"), identity)
     theta = np.array(reg.defaults if init_theta is None else reg.check(init_theta), np.float64)
     completed, results, history, pending = [], {}, {}, None
@@ -103,12 +96,7 @@ def run_curriculum(curriculum: Curriculum, run_dir: str, seed: int = 0,
             layer = curriculum.layers[name]
             info = curriculum.info[name]
             task = task_registry.make(layer.task, curriculum, layer, **layer.task_options)
-            base = apply_seeds(curriculum, name, theta)
-            problem = Problem(reg, info.H, base)
-            opt = LayerOptimizer(problem, task.evaluate, layer.budget.population,
-                                 {**(optimizer or {}), **dict(layer.optimizer)})
-            key = jax.random.fold_in(jax.random.PRNGKey(seed), curriculum.order.index(name))
-            state = opt.init(key)
+            opt, state = _layer_search(curriculum, name, theta, seed, optimizer, task.evaluate)
             history.setdefault(name, [])
             if pending is not None and pending[0] == name:
                 store, state, _ = ckpt.restore(pending[1], {"theta": theta}, state)
@@ -127,7 +115,8 @@ def run_curriculum(curriculum: Curriculum, run_dir: str, seed: int = 0,
                 ran += len(rows)
                 done = int(state.generation) >= layer.budget.generations
                 if done:
-                    best, mean = np.asarray(state.best_values, np.float64), opt.mean_values(state)
+                    best = _in_bounds(reg, info.H, state.best_values)
+                    mean = _in_bounds(reg, info.H, opt.mean_values(state))
                     theta = theta.copy()
                     theta[info.H] = best if select == "best" else mean
                     completed.append(name)
@@ -162,6 +151,79 @@ class _Stop(Exception):
     pass
 
 
+def _run_identity(curriculum, seed, layers):
+    """The layers a run trains, in order, and the identity its checkpoints must carry."""
+    order = list(curriculum.order)
+    if layers:
+        unknown = [n for n in layers if n not in curriculum.layers]
+        if unknown:
+            raise CurriculumError(f"unknown layer(s) {unknown}; layers: {order}")
+        order = [n for n in order if n in set(layers)]
+    identity = {"curriculum": curriculum.fingerprint(), "seed": int(seed),
+                "layers": order, "registry_size": curriculum.registry.size}
+    return order, identity
+
+
+def _layer_search(curriculum, name, theta, seed, optimizer, evaluate):
+    """The optimiser of layer ``name`` on top of the store ``theta``, and its initial state."""
+    layer, info = curriculum.layers[name], curriculum.info[name]
+    problem = Problem(curriculum.registry, info.H, apply_seeds(curriculum, name, theta))
+    opt = LayerOptimizer(problem, evaluate, layer.budget.population,
+                         {**(optimizer or {}), **dict(layer.optimizer)})
+    key = jax.random.fold_in(jax.random.PRNGKey(seed), curriculum.order.index(name))
+    return opt, opt.init(key)
+
+
+def export_latest(curriculum: Curriculum, run_dir: str, seed: int = 0,
+                  layers: Sequence[str] | None = None, optimizer: dict | None = None) -> dict:
+    """Write the parameter files of a run's latest checkpoint, also one taken mid-layer.
+
+    For a layer still in progress (a run killed, or out of time) this writes
+    ``params/<layer>.g<N>.mean.txt`` and ``.g<N>.best.txt`` (search mean and best candidate
+    after N generations, over the values learned before it) and its learning curve so far,
+    without building the layer's task or touching the checkpoints. The arguments must be
+    those of the run (its identity is checked). Returns what was written.
+    """
+    reg = curriculum.registry
+    _, identity = _run_identity(curriculum, seed, layers)
+    ckpt = Checkpointer(os.path.join(run_dir, "checkpoints"), identity)
+    try:
+        step = ckpt.latest_step()
+        if step is None:
+            raise CheckpointError(f"no checkpoint in {run_dir}")
+        meta = ckpt.read_meta(step)
+        name = meta["layer"]
+        theta = np.array(reg.defaults, np.float64)
+        if name in meta["completed"]:
+            return {"layer": name, "completed": list(meta["completed"]), "files": [],
+                    "note": "no layer in progress: the finished layers' files are in params/"}
+        opt, template = _layer_search(curriculum, name, theta, seed, optimizer, None)
+        store, state, _ = ckpt.restore(step, {"theta": theta}, template)
+        theta = np.asarray(store["theta"], np.float64)
+        opt, _ = _layer_search(curriculum, name, theta, seed, optimizer, None)
+    finally:
+        ckpt.close()
+    gen = int(state.generation)
+    rows = list(meta["history"][name])[:gen]
+    sel = [reg.names[i] for i in curriculum.info[name].H]
+    files = []
+    H = curriculum.info[name].H
+    for kind, values in (("mean", _in_bounds(reg, H, opt.mean_values(state))),
+                         ("best", _in_bounds(reg, H, state.best_values))):
+        full = theta.copy()
+        full[curriculum.info[name].H] = values
+        path = os.path.join(run_dir, "params", f"{name}.g{gen}.{kind}.txt")
+        reg.write_param_file(path, full, sel, header=f"layer {name}: {kind} of the search after "
+                             f"{gen} of {curriculum.layers[name].budget.generations} generations")
+        files.append(path)
+    if rows:
+        path = os.path.join(run_dir, "curves", f"{name}.g{gen}.png")
+        plot_learning_curve(rows, path, f"{name} (after {gen} generations)")
+        files.append(path)
+    return {"layer": name, "generation": gen, "best_fitness": float(state.best_fitness),
+            "completed": list(meta["completed"]), "files": files}
+
+
 def _summary(name, state, rows, opt) -> dict:
     first = rows[0]
     return {
@@ -172,6 +234,20 @@ def _summary(name, state, rows, opt) -> dict:
         "wall_time": float(sum(r["wall_time"] for r in rows)),
         "compile_time": float(sum(opt.compile_times.values())),
     }
+
+
+def _in_bounds(reg, idx, values) -> np.ndarray:
+    """Float64 copies of optimiser values (float32, clipped there) exactly inside the bounds.
+
+    A float32 bound such as 0.02 reads back as 0.0199999996 < 0.02; anything further out than
+    float32 rounding is an error, not something to clip away.
+    """
+    v = np.asarray(values, np.float64)
+    lo, hi = reg.lower[idx], reg.upper[idx]
+    tol = 1e-6 * np.maximum(1.0, np.abs(v))
+    if np.any(v < lo - tol) or np.any(v > hi + tol) or not np.all(np.isfinite(v)):
+        raise ValueError(f"optimiser values outside their bounds: {v}")
+    return np.clip(v, lo, hi)
 
 
 def _export(run_dir, curriculum, name, theta, rows, summary, candidates):

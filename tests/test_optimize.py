@@ -71,3 +71,28 @@ def test_bad_optimizer_config():
         LayerOptimizer(problem(), sphere(jnp.zeros(4)), 8, {"strategy": "Nelder_Mead"})
     with pytest.raises(OptimizerError, match="unknown optimizer option"):
         LayerOptimizer(problem(), sphere(jnp.zeros(4)), 8, {"sigma": 1.0})
+
+
+def test_bound_penalty_keeps_the_search_at_the_box():
+    """Fitness is flat past a bound (candidates are clipped): without the penalty the
+    search drifts far out (ties everywhere); with it, it stays at the bound."""
+    import jax
+
+    def push_up(theta, key):  # optimum at the upper bound 2.0 (z = 2 / 0.3 = 6.7 units)
+        return jnp.sum(theta[:4]), {}
+
+    out = {}
+    for penalty in (0.0, 1.0):
+        opt = LayerOptimizer(problem(), push_up, population=12,
+                             optimizer={"bound_penalty": penalty})
+        state, hist = opt.run(opt.init(jax.random.PRNGKey(0)), 80, every=20)
+        out[penalty] = (np.asarray(state.es_state.mean), hist)
+    free_mean, free_hist = out[0.0]
+    kept_mean, kept_hist = out[1.0]
+    edge = 2.0 / 0.3
+    assert free_mean.min() > edge + 5
+    np.testing.assert_allclose(kept_mean, edge, atol=1.0)
+    assert kept_hist[-1]["sigma"] < 1.0
+    assert 0.0 <= kept_hist[-1]["outside_bounds"] <= 1.0
+    with pytest.raises(OptimizerError, match="bound_penalty"):
+        LayerOptimizer(problem(), push_up, 8, {"bound_penalty": -1.0})

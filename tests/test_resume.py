@@ -110,3 +110,32 @@ def test_train_script_rejects_unknown_config_key(tmp_path):
     p = _train(tmp_path / "x", "generationz=3")
     out, _ = p.communicate(timeout=120)
     assert p.returncode != 0 and "generationz" in out
+
+
+def test_export_latest_mid_layer_matches_the_finished_layer(tmp_path):
+    """A run stopped inside a layer exports that layer's search so far; when the layer's
+    budget is the stop point, the exported mean equals what the finished layer stores."""
+    from oll.runner import export_latest
+
+    cur = small_curriculum()
+    full = run(cur, tmp_path / "full")
+    part = run(cur, tmp_path / "part", stop_after_generations=20)  # 8 gens into Sub_B
+    assert part.completed == ["Sub_A"]
+    before = sorted(os.listdir(tmp_path / "part" / "checkpoints"))
+    out = export_latest(cur, str(tmp_path / "part"), seed=3)
+    assert (out["layer"], out["generation"], out["completed"]) == ("Sub_B", 8, ["Sub_A"])
+    assert sorted(os.listdir(tmp_path / "part" / "checkpoints")) == before
+    reg = cur.registry
+    sel = {reg.names[i] for i in cur.info["Sub_B"].H}
+    for kind in ("mean", "best"):
+        lines = [l.split("\t") for l in open(tmp_path / f"part/params/Sub_B.g8.{kind}.txt")
+                 if not l.startswith("#")]
+        assert {name for name, _ in lines} == sel
+        reg.read_param_files([str(tmp_path / f"part/params/Sub_B.g8.{kind}.txt")])  # in bounds
+    # the restored search state is the uninterrupted run's after 8 generations of Sub_B
+    assert out["best_fitness"] == max(r["best"] for r in full.history["Sub_B"][:8])
+    # exporting changed nothing: the run resumes and ends as if never stopped
+    done = run(cur, tmp_path / "part")
+    assert np.array_equal(done.theta, full.theta)
+    with pytest.raises(CheckpointError, match="belongs to another run: seed"):
+        export_latest(cur, str(tmp_path / "part"), seed=4)

@@ -1,0 +1,56 @@
+"""Parameter files of a run's latest checkpoint, also from inside an unfinished layer.
+
+    python scripts/export_run.py runs/oll2014/layers=[Kick_Fast_Primitive]
+    python scripts/export_run.py RUN_DIR --json
+
+A run killed (or out of time) mid-layer has no ``params/<layer>.txt`` yet; this writes
+``params/<layer>.g<N>.mean.txt`` / ``.g<N>.best.txt`` and ``curves/<layer>.g<N>.png`` from the
+last checkpoint (generation N) so the search so far can be evaluated (``scripts/
+eval_layer.py --params ...``) or replayed. It reads the run's ``config_resolved.yaml``,
+builds no task and leaves the checkpoints as they are; training the same command resumes.
+"""
+import argparse
+import json
+import os
+import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("run_dir")
+    p.add_argument("--json", action="store_true")
+    a = p.parse_args(argv)
+    from omegaconf import OmegaConf
+
+    from oll.checkpoint import CheckpointError
+    from oll.runner import export_latest
+    from train import curriculum_from_cfg
+
+    cfg_path = os.path.join(a.run_dir, "config_resolved.yaml")
+    if not os.path.exists(cfg_path):
+        raise SystemExit(f"error: {cfg_path} not found (not a run directory of train.py?)")
+    cfg = OmegaConf.load(cfg_path)
+    try:
+        out = export_latest(curriculum_from_cfg(cfg), a.run_dir, seed=cfg.seed,
+                            layers=list(cfg.layers) if cfg.layers else None,
+                            optimizer=OmegaConf.to_container(cfg.optimizer, resolve=True))
+    except CheckpointError as e:
+        raise SystemExit(f"error: {e}")
+    if a.json:
+        print(json.dumps(out))
+    else:
+        if "generation" in out:
+            print(f"{out['layer']}: generation {out['generation']}, best candidate fitness "
+                  f"{out['best_fitness']:.4g}")
+        else:
+            print(f"{out['layer']}: {out['note']}")
+        for f in out["files"]:
+            print(f"  wrote {f}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
