@@ -22,6 +22,11 @@ import orbax.checkpoint as ocp
 logging.getLogger("absl").setLevel(logging.WARNING)  # orbax logs every save at INFO
 
 
+# Identity entries added after checkpoints were first written: a checkpoint without one is
+# accepted (with a warning) instead of refused, so older runs can still be resumed.
+LATER_IDENTITY_KEYS = ("optimizer",)
+
+
 class CheckpointError(RuntimeError):
     """A checkpoint that is corrupt or belongs to another run."""
 
@@ -36,6 +41,7 @@ class Checkpointer:
     def __init__(self, directory: str, identity: dict, max_to_keep: int = 3):
         self.directory = os.path.abspath(directory)
         self.identity = dict(identity)
+        self._warned = set()
         opts = ocp.CheckpointManagerOptions(max_to_keep=max_to_keep, create=True,
                                             enable_async_checkpointing=False)
         self._mgr = ocp.CheckpointManager(self.directory, options=opts)
@@ -53,8 +59,18 @@ class Checkpointer:
                 f"checkpoint {step} in {self.directory} is unreadable ({type(e).__name__}: "
                 f"{e}). It was left untouched: move it away to fall back to an earlier one, "
                 "or start a new run directory.") from e
+        saved = meta.get("identity", {})
         for k, want in self.identity.items():
-            got = meta.get("identity", {}).get(k)
+            if k in LATER_IDENTITY_KEYS and k not in saved:
+                if (step, k) in self._warned:
+                    continue
+                self._warned.add((step, k))
+                logging.getLogger(__name__).warning(
+                    "checkpoint %s in %s records no %r (written before it was part of a run's "
+                    "identity); resuming with this run's %r = %r", step, self.directory, k, k,
+                    want)
+                continue
+            got = saved.get(k)
             if got != want:
                 raise CheckpointError(
                     f"checkpoint {step} in {self.directory} belongs to another run: {k} is "

@@ -68,7 +68,7 @@ def run_curriculum(curriculum: Curriculum, run_dir: str, seed: int = 0,
     if select not in ("mean", "best"):
         raise ValueError(f"select must be 'mean' or 'best', got {select!r}")
     reg = curriculum.registry
-    order, identity = _run_identity(curriculum, seed, layers)
+    order, identity = _run_identity(curriculum, seed, layers, optimizer)
     ckpt = Checkpointer(os.path.join(run_dir, "checkpoints"), identity)
     theta = np.array(reg.defaults if init_theta is None else reg.check(init_theta), np.float64)
     completed, results, history, pending = [], {}, {}, None
@@ -151,8 +151,11 @@ class _Stop(Exception):
     pass
 
 
-def _run_identity(curriculum, seed, layers):
-    """The layers a run trains, in order, and the identity its checkpoints must carry."""
+def _run_identity(curriculum, seed, layers, optimizer=None):
+    """The layers a run trains, in order, and the identity its checkpoints must carry.
+
+    The optimiser settings are part of it (they change the search), except ``devices``:
+    the result does not depend on how many devices evaluate it."""
     order = list(curriculum.order)
     if layers:
         unknown = [n for n in layers if n not in curriculum.layers]
@@ -160,7 +163,9 @@ def _run_identity(curriculum, seed, layers):
             raise CurriculumError(f"unknown layer(s) {unknown}; layers: {order}")
         order = [n for n in order if n in set(layers)]
     identity = {"curriculum": curriculum.fingerprint(), "seed": int(seed),
-                "layers": order, "registry_size": curriculum.registry.size}
+                "layers": order, "registry_size": curriculum.registry.size,
+                "optimizer": {k: v for k, v in sorted((optimizer or {}).items())
+                              if k != "devices"}}
     return order, identity
 
 
@@ -185,7 +190,7 @@ def export_latest(curriculum: Curriculum, run_dir: str, seed: int = 0,
     those of the run (its identity is checked). Returns what was written.
     """
     reg = curriculum.registry
-    _, identity = _run_identity(curriculum, seed, layers)
+    _, identity = _run_identity(curriculum, seed, layers, optimizer)
     ckpt = Checkpointer(os.path.join(run_dir, "checkpoints"), identity)
     try:
         step = ckpt.latest_step()

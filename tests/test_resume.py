@@ -139,3 +139,12 @@ def test_export_latest_mid_layer_matches_the_finished_layer(tmp_path):
     assert np.array_equal(done.theta, full.theta)
     with pytest.raises(CheckpointError, match="belongs to another run: seed"):
         export_latest(cur, str(tmp_path / "part"), seed=4)
+
+
+def test_resume_with_other_optimizer_settings_is_refused(tmp_path):
+    cur = small_curriculum()
+    run(cur, tmp_path, stop_after_generations=4, optimizer={"bound_penalty": 1.0})
+    with pytest.raises(CheckpointError, match="belongs to another run: optimizer"):
+        run(cur, tmp_path, optimizer={"bound_penalty": 0.0})
+    done = run(cur, tmp_path, optimizer={"bound_penalty": 1.0, "devices": 1})
+    assert done.completed == ["Sub_A", "Sub_B", "Joint"]
