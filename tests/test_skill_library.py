@@ -85,6 +85,18 @@ def test_fast_kick_contacts_within_half_a_second(world):
     assert met["ball_forward"] > 0.3 and not met["fell"], met
 
 
+def test_learned_fast_kick_replays_with_the_task_settle_time():
+    """The H100-learned fast kick (results/) replays as docs/results.md says: far with the
+    task's 0.2 s behind the ball, worse than the start after the CLI's default 1 s."""
+    from envs.skills.cli import evaluate
+
+    pf = [os.path.join(ROOT, "results", "kick_fast_h100_220of300x150x2", "kick_fast.learned.params")]
+    short, _, _ = evaluate("kick_fast", param_files=pf, settle=0.2, after=3.0)
+    long, _, _ = evaluate("kick_fast", param_files=pf, settle=1.0, after=3.0)
+    assert short["ball_forward"] > 2.5 and not short["fell"], short
+    assert long["ball_forward"] < 1.0, long
+
+
 def test_kickoff_touch_moves_the_ball_a_little(world):
     from envs.skills import sim as S
 

@@ -36,6 +36,9 @@ def _parser(skill):
     p.add_argument("--push", action="store_true", help="getups: fall from standing (pushed)")
     p.add_argument("--hold", type=float, default=3.0, help="getups: seconds held after 4 s")
     p.add_argument("--after", type=float, default=5.0, help="kicks: seconds simulated after")
+    p.add_argument("--settle", type=float, default=1.0,
+                   help="kicks: seconds standing behind the ball before the kick (the MJX "
+                        "training tasks use 0.2)")
     return p
 
 
@@ -54,7 +57,7 @@ def _quiet_imports():
 
 
 def evaluate(skill: str, body_type: int = 0, side: str = "left", param_files=(),
-             push: bool = False, hold: float = 3.0, after: float = 5.0):
+             push: bool = False, hold: float = 3.0, after: float = 5.0, settle: float = 1.0):
     """(metrics dict, trace, world) of one run."""
     from .compiler import load_library
     from . import sim as S
@@ -68,7 +71,7 @@ def evaluate(skill: str, body_type: int = 0, side: str = "left", param_files=(),
     if skill in GETUPS:
         met, tr = S.run_getup(world, sk, face_down=GETUPS[skill], push=push, hold=hold)
     else:
-        met, tr = S.run_kick(world, sk, after=after)
+        met, tr = S.run_kick(world, sk, settle=settle, after=after)
     out = dict(skill=skill, name=sk.name, body_type=body_type, n_params=sk.n_params,
                n_keyframes=sk.n_keyframes, duration=round(sk.duration(), 3))
     out.update(met)
@@ -126,7 +129,7 @@ def main(skill, argv=None) -> int:
     _quiet_imports()
     with contextlib.redirect_stdout(sys.stderr):
         out, tr, world = evaluate(skill, args.body_type, args.side, args.params, args.push,
-                                  args.hold, args.after)
+                                  args.hold, args.after, args.settle)
         if args.video:
             out["video"] = write_video(world, tr, args.video)
     out["expected_n_params"] = SKILL_PARAM_COUNTS[skill]
