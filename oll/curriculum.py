@@ -144,12 +144,20 @@ class Curriculum:
             return cls.from_dict(yaml.safe_load(f), blocks, variant)
 
     def fingerprint(self) -> str:
-        """Hash of the layout and the layers, used to refuse mismatched checkpoints."""
-        payload = json.dumps({
+        """Hash of the layout and the layers, used to refuse mismatched checkpoints.
+
+        Layers' task options (physics, scenario settings) and own optimiser settings count
+        too; they enter only where set, so curricula without them keep their old hash."""
+        spec = {
             "names": self.registry.names,
             "layers": [(n, sorted(i.H.tolist()), l.task, dataclasses.astuple(l.budget))
                        for n, l in self.layers.items() for i in [self.info[n]]],
-        }, sort_keys=True)
+        }
+        options = {n: {"task_options": dict(l.task_options), "optimizer": dict(l.optimizer)}
+                   for n, l in self.layers.items() if l.task_options or l.optimizer}
+        if options:
+            spec["options"] = options
+        payload = json.dumps(spec, sort_keys=True, default=str)
         return hashlib.sha256(payload.encode()).hexdigest()[:16]
 
     # -- analysis ----------------------------------------------------------------------------

@@ -78,4 +78,10 @@ def make(name: str, curriculum: Any, layer: Any, **options) -> Task:
     if name not in _FACTORIES:
         raise TaskError(f"task {name!r} (layer {getattr(layer, 'name', '?')!r}) is not "
                         f"implemented; available tasks: {sorted(_FACTORIES)}")
-    return _FACTORIES[name](curriculum, layer, **options)
+    try:
+        return _FACTORIES[name](curriculum, layer, **options)
+    except TypeError as e:  # a task_options key the task does not take
+        if "unexpected keyword" not in str(e):
+            raise
+        raise TaskError(f"task {name!r} (layer {getattr(layer, 'name', '?')!r}): {e}; "
+                        "check task_options") from e

@@ -27,6 +27,9 @@ def main(argv=None):
     p.add_argument("--scenarios", type=int, default=32)
     p.add_argument("--seed", type=int, default=20261213)
     p.add_argument("--body-type", type=int, default=0)
+    p.add_argument("--physics", default="",
+                   help="physics options as in task_options.physics, e.g. iterations=1,"
+                        "floor_contacts=legs (docs/benchmarks.md)")
     p.add_argument("--json", action="store_true")
     a = p.parse_args(argv)
     with contextlib.redirect_stdout(io.StringIO()):
@@ -44,6 +47,8 @@ def main(argv=None):
     cur = Curriculum.from_dict(spec, blocks=blocks)
     reg, layer = cur.registry, cur.layers[a.layer]
     options = {"body_type": a.body_type, **dict(layer.task_options)}
+    if a.physics:
+        options["physics"] = dict(_option(kv) for kv in a.physics.split(","))
     task = tasks.make(layer.task, cur, layer, **options)
     thetas = {"start": reg.defaults}
     if a.params:
@@ -54,11 +59,25 @@ def main(argv=None):
               jax.random.PRNGKey(a.seed))
     f = np.asarray(f)
     out = {"layer": a.layer, "scenarios": a.scenarios, "seed": a.seed,
+           "physics": options.get("physics", {}),
            "device": str(jax.devices()[0].device_kind), "seconds": time.perf_counter() - t0}
     for i, name in enumerate(thetas):
         out[name] = {"fitness": float(f[i]), **{k: float(np.asarray(v)[i]) for k, v in m.items()}}
     print(json.dumps(out, indent=None if a.json else 1))
     return 0
+
+
+def _option(kv: str):
+    """``key=value`` with the value as int, float or string (``iterations=1``)."""
+    if "=" not in kv:
+        raise SystemExit(f"error: --physics wants key=value pairs, got {kv!r}")
+    k, v = kv.split("=", 1)
+    for cast in (int, float):
+        try:
+            return k.strip(), cast(v)
+        except ValueError:
+            pass
+    return k.strip(), v.strip()
 
 
 if __name__ == "__main__":

@@ -129,3 +129,12 @@ def test_variants_change_masks_only():
     assert v.info["Joint"].H.size == 50
     with pytest.raises(CurriculumError, match="no variant"):
         Curriculum.from_yaml("configs/curriculum/synthetic.yaml", variant="nope")
+
+
+def test_fingerprint_covers_task_and_optimizer_options():
+    plain = Curriculum.from_dict(base(open=["c"])).fingerprint()
+    assert Curriculum.from_dict(base(open=["c"])).fingerprint() == plain
+    physics = Curriculum.from_dict(base(open=["c"], task_options={"physics": {"iterations": 1}}))
+    other = Curriculum.from_dict(base(open=["c"], task_options={"physics": {"iterations": 2}}))
+    opt = Curriculum.from_dict(base(open=["c"], optimizer={"strategy": "SNES"}))
+    assert len({plain, physics.fingerprint(), other.fingerprint(), opt.fingerprint()}) == 4

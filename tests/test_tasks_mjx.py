@@ -38,6 +38,23 @@ def test_provided_blocks_carry_the_skills_parameters():
     assert not reg.blocks["kick_fast"].names[0].startswith("p0")
 
 
+def test_task_physics_options_reach_the_model():
+    """``task_options.physics`` picks the model's speed/accuracy options; unknown ones fail."""
+    from envs.tasks import common
+
+    m, _ = common.world(0, 1, False, {"iterations": 1, "floor_contacts": "legs"})
+    default, _ = common.world(0, 1, False)
+    assert m.opt.iterations == 1 and default.opt.iterations == 4
+    assert m.npair < default.npair
+    assert common.world(0, 1, False, {"iterations": 1, "floor_contacts": "legs"})[0] is m
+    with pytest.raises(ValueError, match="unknown physics option.*'iteratons'"):
+        common.world(0, 1, False, {"iteratons": 1})
+    cur = curriculum()
+    layer = cur.layers["Kick_Fast_Primitive"]
+    with pytest.raises(ValueError, match="unknown physics option"):
+        tasks.make(layer.task, cur, layer, physics={"dt": 0.01})
+
+
 def test_fast_kick_hits_and_a_far_start_misses():
     cur = curriculum()
     reg = cur.registry
@@ -68,3 +85,11 @@ def test_getup_tasks_score_time_not_standing(layer):
     cur = curriculum()
     _, f, m = evaluate(layer, [cur.registry.defaults])
     assert -4.0 <= f[0] <= 0.0 and f[0] == pytest.approx(-m["time_not_standing"][0])
+
+
+def test_unknown_task_option_is_a_clear_error():
+    cur = curriculum()
+    layer = cur.layers["GetUp_Front_Primitive"]
+    with pytest.raises(tasks.TaskError, match="GetUp_Front_Primitive.*unexpected keyword.*"
+                                              "task_options"):
+        tasks.make(layer.task, cur, layer, phyiscs={"iterations": 1})

@@ -27,9 +27,27 @@ BEAM_XY_NOISE = 0.05  # m, the server's beam noise (since 2015)
 BEAM_YAW_NOISE = math.radians(10.0)
 
 
+def world(body_type: int = 0, n_robots: int = 1, with_ball: bool = True, physics=None):
+    """(MjModel, mjx.Model) of the task world, built once per process and kind.
+
+    ``physics``: overrides of ``envs.nao.model.BuildOptions`` (e.g. ``{"iterations": 1}``, the
+    speed/accuracy choices of docs/benchmarks.md), given to a task as
+    ``task_options.physics``; an unknown option raises ``ValueError`` naming the known ones.
+    """
+    import dataclasses
+
+    from envs.nao.model import BuildOptions
+
+    physics = dict(physics or {})
+    known = {f.name for f in dataclasses.fields(BuildOptions)}
+    unknown = sorted(set(physics) - known)
+    if unknown:
+        raise ValueError(f"unknown physics option(s) {unknown}; known: {sorted(known)}")
+    return _world(body_type, n_robots, with_ball, tuple(sorted(physics.items())))
+
+
 @functools.lru_cache(maxsize=None)
-def world(body_type: int = 0, n_robots: int = 1, with_ball: bool = True):
-    """(MjModel, mjx.Model) of the task world, built once per process and kind."""
+def _world(body_type, n_robots, with_ball, physics_items):
     import contextlib
     import io
 
@@ -37,7 +55,7 @@ def world(body_type: int = 0, n_robots: int = 1, with_ball: bool = True):
         from mujoco import mjx
     from envs.nao import build_model
 
-    m = build_model(body_type, n_robots=n_robots, with_ball=with_ball)
+    m = build_model(body_type, n_robots=n_robots, with_ball=with_ball, **dict(physics_items))
     return m, mjx.put_model(m)
 
 

@@ -106,7 +106,7 @@ def getup_back(curriculum, layer, **kw):
 
 
 def make_getup(curriculum, layer, face_down, body_type=0, block=None, seconds=GETUP_SECONDS,
-               pool=8, joint_noise_deg=2.0, skill=None):
+               pool=8, joint_noise_deg=2.0, skill=None, physics=None):
     """Getup primitive: -time not standing over ``seconds`` after a forced fall."""
     sk = _skill(skill or ("getup_front" if face_down else "getup_back"), body_type)
     name = skill if isinstance(skill, str) else ("getup_front" if face_down else "getup_back")
@@ -116,7 +116,7 @@ def make_getup(curriculum, layer, face_down, body_type=0, block=None, seconds=GE
     if sl.stop - sl.start != sk.n_params:
         raise ValueError(f"block {block!r} has {sl.stop - sl.start} parameters, skill {name!r} "
                          f"{sk.n_params}")
-    m, mx = common.world(body_type, 1, False)
+    m, mx = common.world(body_type, 1, False, physics)
     from envs.nao.layout import layout
 
     L = layout(m)
@@ -178,7 +178,7 @@ def kick_fitness(kind, m):
 
 
 def make_kick(curriculum, layer, task, body_type=0, block=None, pos_block=None, seconds=None,
-              settle=0.2, joint_noise_deg=1.0, beam_noise=True, skill=None):
+              settle=0.2, joint_noise_deg=1.0, beam_noise=True, skill=None, physics=None):
     """A kick primitive task: stand behind the ball at the learned offset, kick, score."""
     skill_name, kind, default_seconds, spot = KICKS[task]
     block = block or _DEFAULT_BLOCK.get(task, skill_name)
@@ -190,7 +190,7 @@ def make_kick(curriculum, layer, task, body_type=0, block=None, pos_block=None, 
     if n_theta != sk.n_params:
         raise ValueError(f"blocks {block!r}+{pos_block!r} have {n_theta} parameters, skill "
                          f"{skill_name!r} {sk.n_params}")
-    m, mx = common.world(body_type, 1, True)
+    m, mx = common.world(body_type, 1, True, physics)
     from envs.nao.layout import layout
 
     L = layout(m)
