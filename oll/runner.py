@@ -210,17 +210,11 @@ def export_latest(curriculum: Curriculum, run_dir: str, seed: int = 0,
         ckpt.close()
     gen = int(state.generation)
     rows = list(meta["history"][name])[:gen]
-    sel = [reg.names[i] for i in curriculum.info[name].H]
-    files = []
     H = curriculum.info[name].H
-    for kind, values in (("mean", _in_bounds(reg, H, opt.mean_values(state))),
-                         ("best", _in_bounds(reg, H, state.best_values))):
-        full = theta.copy()
-        full[curriculum.info[name].H] = values
-        path = os.path.join(run_dir, "params", f"{name}.g{gen}.{kind}.txt")
-        reg.write_param_file(path, full, sel, header=f"layer {name}: {kind} of the search after "
-                             f"{gen} of {curriculum.layers[name].budget.generations} generations")
-        files.append(path)
+    files = _write_candidates(run_dir, curriculum, name, theta, {
+        "mean": _in_bounds(reg, H, opt.mean_values(state)),
+        "best": _in_bounds(reg, H, state.best_values)}, tag=f".g{gen}",
+        note=f" after {gen} of {curriculum.layers[name].budget.generations} generations")
     if rows:
         path = os.path.join(run_dir, "curves", f"{name}.g{gen}.png")
         plot_learning_curve(rows, path, f"{name} (after {gen} generations)")
@@ -261,13 +255,23 @@ def _export(run_dir, curriculum, name, theta, rows, summary, candidates):
     reg.write_param_file(os.path.join(run_dir, "params", f"{name}.txt"), theta, sel,
                          header=f"layer {name}: stored values ({summary['selected']}); best "
                                 f"candidate fitness {summary['best_fitness']:.6g}")
-    for kind, values in candidates.items():
-        full = theta.copy()
-        full[info.H] = values
-        reg.write_param_file(os.path.join(run_dir, "params", f"{name}.{kind}.txt"), full, sel,
-                             header=f"layer {name}: {kind} of the search")
+    _write_candidates(run_dir, curriculum, name, theta, candidates)
     plot_learning_curve(rows, os.path.join(run_dir, "curves", f"{name}.png"),
                         f"{name} ({', '.join(info.paradigms)}, {info.H.size} open)")
+
+
+def _write_candidates(run_dir, curriculum, name, theta, candidates, tag="", note=""):
+    """``params/<layer><tag>.<kind>.txt`` for each candidate (values of the layer's open
+    coordinates over ``theta``); returns the paths."""
+    reg, H = curriculum.registry, curriculum.info[name].H
+    sel, paths = [reg.names[i] for i in H], []
+    for kind, values in candidates.items():
+        full = theta.copy()
+        full[H] = values
+        paths.append(os.path.join(run_dir, "params", f"{name}{tag}.{kind}.txt"))
+        reg.write_param_file(paths[-1], full, sel, header=f"layer {name}: {kind} of the "
+                                                          f"search{note}")
+    return paths
 
 
 def _write_json(path, obj):

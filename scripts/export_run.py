@@ -24,10 +24,10 @@ def main(argv=None):
     p.add_argument("--json", action="store_true")
     a = p.parse_args(argv)
     from omegaconf import OmegaConf
+    from train import curriculum_from_cfg
 
     from oll.checkpoint import CheckpointError
     from oll.runner import export_latest
-    from train import curriculum_from_cfg
 
     cfg_path = os.path.join(a.run_dir, "config_resolved.yaml")
     if not os.path.exists(cfg_path):

@@ -87,7 +87,7 @@ def test_bound_penalty_keeps_the_search_at_the_box():
                              optimizer={"bound_penalty": penalty})
         state, hist = opt.run(opt.init(jax.random.PRNGKey(0)), 80, every=20)
         out[penalty] = (np.asarray(state.es_state.mean), hist)
-    free_mean, free_hist = out[0.0]
+    free_mean, _ = out[0.0]
     kept_mean, kept_hist = out[1.0]
     edge = 2.0 / 0.3
     assert free_mean.min() > edge + 5

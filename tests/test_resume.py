@@ -128,8 +128,8 @@ def test_export_latest_mid_layer_matches_the_finished_layer(tmp_path):
     reg = cur.registry
     sel = {reg.names[i] for i in cur.info["Sub_B"].H}
     for kind in ("mean", "best"):
-        lines = [l.split("\t") for l in open(tmp_path / f"part/params/Sub_B.g8.{kind}.txt")
-                 if not l.startswith("#")]
+        text = (tmp_path / f"part/params/Sub_B.g8.{kind}.txt").read_text().splitlines()
+        lines = [line.split("\t") for line in text if not line.startswith("#")]
         assert {name for name, _ in lines} == sel
         reg.read_param_files([str(tmp_path / f"part/params/Sub_B.g8.{kind}.txt")])  # in bounds
     # the restored search state is the uninterrupted run's after 8 generations of Sub_B
