@@ -1,0 +1,105 @@
+"""Seconds per CMA-ES generation of one real layer (its task, population and scenarios), and
+the start-up and compile time a training run pays before its first generation.
+
+    python scripts/bench_layer.py --layer GetUp_Front_Primitive --population 150 --scenarios 4
+    python scripts/bench_layer.py --layer GetUp_Front_Primitive --physics iterations=2 --json
+
+It builds the layer exactly as ``scripts/train.py`` does (``oll.runner``'s layer search), compiles
+one jitted epoch of ``--every`` generations ahead of time, runs ``--epochs`` epochs and reports
+the fastest. Projected layer time = start-up + compile + generations x s/gen (checkpointing and
+export excluded: see docs/results.md for measured whole runs). XLA_FLAGS set by the caller are
+reported, so command-buffer or autotune experiments are recorded with their figures.
+"""
+import argparse
+import contextlib
+import io
+import json
+import os
+import sys
+import time
+
+T_PROCESS = time.perf_counter()
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("--curriculum", default="configs/curriculum/oll2014.yaml")
+    p.add_argument("--layer", required=True)
+    p.add_argument("--population", type=int, default=None, help="default: the layer's")
+    p.add_argument("--scenarios", type=int, default=None, help="default: the layer's")
+    p.add_argument("--generations", type=int, default=None,
+                   help="for the projection only (default: the layer's budget)")
+    p.add_argument("--every", type=int, default=2, help="generations per jitted epoch")
+    p.add_argument("--epochs", type=int, default=2, help="timed epochs after the compile")
+    p.add_argument("--physics", default="", help="as eval_layer.py --physics")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--json", action="store_true")
+    a = p.parse_args(argv)
+    if a.every < 1 or a.epochs < 1:
+        raise SystemExit("error: --every and --epochs must be >= 1")
+    with contextlib.redirect_stdout(io.StringIO()):  # "Failed to import warp"
+        import jax
+        import numpy as np
+        import yaml
+
+        from envs.nao.model import BuildOptions
+        from oll import tasks
+        from oll.curriculum import Curriculum
+        from oll.runner import _layer_search
+        from scripts.eval_layer import _option
+    t_imports = time.perf_counter() - T_PROCESS
+    with open(a.curriculum) as f:
+        spec = yaml.safe_load(f)
+    names = [l["name"] for l in spec["layers"]]
+    if a.layer not in names:
+        raise SystemExit(f"error: unknown layer {a.layer!r}; layers: {names}")
+    over = {k: v for k, v in (("population", a.population), ("scenarios", a.scenarios),
+                              ("generations", a.generations)) if v is not None}
+    spec["layers"] = [dict(l, **over) if l["name"] == a.layer else l for l in spec["layers"]]
+    t0 = time.perf_counter()
+    blocks = tasks.provided_blocks(list(spec.get("blocks") or {}), body_type=0)
+    cur = Curriculum.from_dict(spec, blocks=blocks)
+    layer = cur.layers[a.layer]
+    options = dict(layer.task_options)
+    if a.physics:
+        options["physics"] = dict(_option(kv) for kv in a.physics.split(","))
+    with contextlib.redirect_stdout(io.StringIO()):
+        task = tasks.make(layer.task, cur, layer, **options)
+        opt, state = _layer_search(cur, a.layer, np.asarray(cur.registry.defaults), a.seed,
+                                   {}, task.evaluate)
+    t_build = time.perf_counter() - t0
+    epoch = opt.epoch_fn(a.every, state)
+    compile_s = opt.compile_times[a.every]
+    runs = []
+    for _ in range(a.epochs):
+        t0 = time.perf_counter()
+        state, m = epoch(state)
+        jax.block_until_ready(m)
+        runs.append((time.perf_counter() - t0) / a.every)
+    per_gen = min(runs)
+    pop, scen, gens = layer.budget.population, layer.budget.scenarios, layer.budget.generations
+    worlds = pop * scen
+    seconds = task.info.get("seconds")
+    dt = float(options.get("physics", {}).get("timestep", BuildOptions.timestep))
+    steps = worlds * round(seconds / dt) if seconds else None
+    startup = t_imports + t_build
+    out = {
+        "layer": a.layer, "device": str(jax.devices()[0].device_kind),
+        "xla_flags": os.environ.get("XLA_FLAGS", ""), "physics": options.get("physics", {}),
+        "population": pop, "scenarios": scen, "worlds": worlds, "generations": gens,
+        "imports_s": round(t_imports, 2), "task_build_s": round(t_build, 2),
+        "compile_s": round(compile_s, 2), "s_per_generation": round(per_gen, 4),
+        "s_per_generation_all": [round(r, 4) for r in runs],
+        "candidates_per_s": round(pop / per_gen, 1),
+        "projected_layer_s": round(startup + compile_s + gens * per_gen, 1),
+        "last_mean_fitness": float(np.asarray(m["mean"])[-1]),
+    }
+    if steps is not None:
+        out["physics_steps_per_s"] = round(steps / per_gen)
+    print(json.dumps(out, indent=None if a.json else 1), flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
