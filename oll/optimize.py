@@ -13,17 +13,21 @@ inside one ``lax.scan`` between host callbacks (logging, checkpoints). Non-finit
 (diverged physics) becomes the worst value, is counted, and never reaches the statistics.
 
 Bounds: a candidate outside the box is evaluated at its clipped point, so fitness is flat
-beyond a bound and nothing stops the search from drifting out there (measured on the H100
-getup run before this rule: CMA-ES step size 1.45 -> 5,400 in 200 generations, the mean
-parked far outside several bounds). The strategy is therefore told
-``fitness - bound_penalty * |z - z_clipped|^2`` (squared distance to the box in optimiser
-units); logged fitness stays the task's own.
+beyond a bound and nothing stops the search from drifting out there (measured on the
+Kick_Fast run made before this rule: after 290 generations the search mean sat hundreds to
+thousands of units outside the box and 94 % of sampled coordinates lay outside it). The
+strategy is therefore told ``fitness - bound_penalty * |excess|^2`` (squared distance to the
+box in optimiser units); logged fitness stays the task's own. Logged per generation besides
+fitness: ``sigma`` (the strategy's global step size), ``spread`` (the distribution's mean
+per-coordinate standard deviation, what ``sigma`` means only together with CMA-ES's
+covariance) and ``outside_bounds`` (fraction of candidates with a coordinate outside).
 """
 from __future__ import annotations
 
 import dataclasses
 import time
-from typing import Any, Callable, Mapping
+from collections.abc import Callable, Mapping
+from typing import Any
 
 import jax
 import jax.numpy as jnp
@@ -69,6 +73,20 @@ class Problem:
     @property
     def dim(self) -> int:
         return int(self.open_idx.size)
+
+    def box(self) -> tuple[np.ndarray, np.ndarray]:
+        """The bounds of the open coordinates in optimiser units (lower, upper)."""
+        reg, idx, c = self.registry, self.open_idx, self.center
+        return (reg.lower[idx] - c) / reg.scales[idx], (reg.upper[idx] - c) / reg.scales[idx]
+
+    def excess(self, z):
+        """How far each coordinate of ``z`` lies outside the box (>= 0, optimiser units).
+
+        Computed against the box itself, not by clipping and mapping back: that round trip
+        leaves float32 residues of ~1e-7 on every coordinate, which made every candidate
+        count as outside."""
+        lo, hi = (jnp.asarray(b, jnp.float32) for b in self.box())
+        return jnp.maximum(lo - z, 0.0) + jnp.maximum(z - hi, 0.0)
 
     def candidates(self, z):
         """Full, in-bounds parameter vectors for optimiser points ``z`` (..., k)."""
@@ -116,6 +134,19 @@ def population_sharding(devices="all"):
     if n == 1:
         return None
     return NamedSharding(Mesh(np.array(devs[:n]), ("pop",)), PartitionSpec("pop"))
+
+
+def search_spread(es_state) -> jax.Array:
+    """Mean per-coordinate standard deviation of the search distribution (optimiser units).
+
+    CMA-ES's global step size ``std`` alone says little: it trades off against the
+    covariance ``C`` (a step size of 3,700 with eigenvalues of C near 1e-7 samples within a
+    unit or two), so this is ``std * sqrt(diag C)`` where there is a ``C``, else ``std``."""
+    std = jnp.asarray(getattr(es_state, "std", jnp.nan), jnp.float32)
+    cov = getattr(es_state, "C", None)
+    if cov is not None:
+        return jnp.mean(std * jnp.sqrt(jnp.maximum(jnp.diagonal(cov), 0.0)))
+    return jnp.mean(std * jnp.ones(()))
 
 
 def _is_distribution_based(strategy) -> bool:
@@ -203,8 +234,8 @@ class LayerOptimizer:
         fitness = jnp.asarray(fitness, dtype=jnp.float32)
         finite = jnp.isfinite(fitness)
         clean = jnp.where(finite, fitness, -jnp.inf)  # worst possible, ranked last
-        outside = jnp.sum((z - self.problem.registry.from_units(
-            values, self.problem.open_idx, self.problem.center)) ** 2, axis=-1)
+        excess = self.problem.excess(z)
+        outside = jnp.sum(excess ** 2, axis=-1)
         ranked = clean - self.bound_penalty * outside
         es_state, _ = self.strategy.tell(k_tell, z, -ranked, es_state, self.es_params)
         i = jnp.argmax(clean)
@@ -219,7 +250,8 @@ class LayerOptimizer:
             "best_so_far": jnp.maximum(clean[i], state.best_fitness),
             "sigma": jnp.mean(jnp.asarray(sigma, dtype=jnp.float32)),
             "nonfinite": (~finite).sum().astype(jnp.int32),
-            "outside_bounds": (outside > 0).mean(),
+            "spread": search_spread(es_state),
+            "outside_bounds": jnp.any(excess > 0, axis=-1).mean(),
         }
         for name, v in (task_metrics or {}).items():
             v = jnp.asarray(v, dtype=jnp.float32)

@@ -30,12 +30,27 @@ def run(evaluate, gens=30, strategy="CMA_ES", seed=0):
 
 def test_maximises_fitness_and_keeps_frozen_values():
     target = jnp.array([0.5, -0.5, 1.0, 0.2])
-    opt, state, hist = run(sphere(target), gens=60)
+    _, state, hist = run(sphere(target), gens=60)
     assert hist[-1]["best_so_far"] > -1e-3 > hist[0]["best"]
     np.testing.assert_allclose(np.asarray(state.best_values), target, atol=0.03)
     assert all(abs(r["task/frozen_sum"] - 1.4) < 1e-6 for r in hist)
     assert [r["generation"] for r in hist] == list(range(1, 61))
     assert hist[-1]["evaluations"] == 60 * 12
+    # converged well inside the box [-1, 2]: no candidate outside, the distribution shrunk
+    assert hist[-1]["outside_bounds"] == 0.0
+    assert hist[-1]["spread"] < 0.1 * hist[0]["spread"]
+
+
+def test_spread_is_step_size_times_covariance():
+    import jax
+
+    from oll.optimize import search_spread
+
+    opt = LayerOptimizer(problem(), sphere(jnp.zeros(4)), 12, {"std_init": 0.5})
+    es = opt.init(jax.random.PRNGKey(0)).es_state
+    assert float(search_spread(es)) == pytest.approx(0.5)
+    es = es.replace(std=jnp.float32(1000.0), C=es.C * 1e-6)  # same distribution, other split
+    assert float(search_spread(es)) == pytest.approx(1.0, rel=1e-5)
 
 
 def test_candidates_stay_within_bounds():
