@@ -393,6 +393,7 @@ curriculum:
 optimizer:
   strategy: CMA_ES
   std_init: 1.0
+  bound_penalty: 0
 variant: null
 layers:
 - Kick_Fast_Primitive
@@ -414,4 +415,4 @@ budget:
   generations: null
   population: null
   scenarios: 2
-run_dir: /work/main/runs/kf
+run_dir: /work/main/runs/kf_h100_gen220
