@@ -86,11 +86,11 @@ def test_fast_kick_contacts_within_half_a_second(world):
 
 
 def test_learned_fast_kick_replays_with_the_task_settle_time():
-    """The H100-learned fast kick (results/) replays as docs/results.md says: far with the
-    task's 0.2 s behind the ball, worse than the start after the CLI's default 1 s."""
+    """The GPU-learned fast kick (results/, 300 generations) replays as docs/results.md says:
+    far with the task's 0.2 s behind the ball, worse than the start after the CLI's 1 s."""
     from envs.skills.cli import evaluate
 
-    pf = [os.path.join(ROOT, "results", "kick_fast_h100_220of300x150x2", "kick_fast.learned.params")]
+    pf = [os.path.join(ROOT, "results", "kick_fast_300x150x2", "kick_fast.learned.params")]
     short, _, _ = evaluate("kick_fast", param_files=pf, settle=0.2, after=3.0)
     long, _, _ = evaluate("kick_fast", param_files=pf, settle=1.0, after=3.0)
     assert short["ball_forward"] > 2.5 and not short["fell"], short
