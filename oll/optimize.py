@@ -14,8 +14,9 @@ inside one ``lax.scan`` between host callbacks (logging, checkpoints). Non-finit
 
 Bounds: a candidate outside the box is evaluated at its clipped point, so fitness is flat
 beyond a bound and nothing stops the search from drifting out there (measured on the
-Kick_Fast run made before this rule: after 290 generations the search mean sat hundreds to
-thousands of units outside the box and 94 % of sampled coordinates lay outside it). The
+Kick_Fast run made before this rule: after 290 generations the search mean lay outside the
+box in 33 of its 35 coordinates, by 2,800 units at the median, and 94 % of sampled
+coordinates lay outside it). The
 strategy is therefore told ``fitness - bound_penalty * |excess|^2`` (squared distance to the
 box in optimiser units); logged fitness stays the task's own. Logged per generation besides
 fitness: ``sigma`` (the strategy's global step size), ``spread`` (the distribution's mean
@@ -146,7 +147,7 @@ def search_spread(es_state) -> jax.Array:
     cov = getattr(es_state, "C", None)
     if cov is not None:
         return jnp.mean(std * jnp.sqrt(jnp.maximum(jnp.diagonal(cov), 0.0)))
-    return jnp.mean(std * jnp.ones(()))
+    return jnp.mean(std)
 
 
 def _is_distribution_based(strategy) -> bool:

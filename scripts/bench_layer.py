@@ -41,31 +41,16 @@ def main(argv=None):
     with contextlib.redirect_stdout(io.StringIO()):  # "Failed to import warp"
         import jax
         import numpy as np
-        import yaml
 
         from envs.nao.model import BuildOptions
-        from oll import tasks
-        from oll.curriculum import Curriculum
         from oll.runner import _layer_search
-        from scripts.eval_layer import _option
+        from scripts.eval_layer import build_layer
     t_imports = time.perf_counter() - T_PROCESS
-    with open(a.curriculum) as f:
-        spec = yaml.safe_load(f)
-    names = [l["name"] for l in spec["layers"]]
-    if a.layer not in names:
-        raise SystemExit(f"error: unknown layer {a.layer!r}; layers: {names}")
-    over = {k: v for k, v in (("population", a.population), ("scenarios", a.scenarios),
-                              ("generations", a.generations)) if v is not None}
-    spec["layers"] = [dict(l, **over) if l["name"] == a.layer else l for l in spec["layers"]]
     t0 = time.perf_counter()
-    blocks = tasks.provided_blocks(list(spec.get("blocks") or {}), body_type=0)
-    cur = Curriculum.from_dict(spec, blocks=blocks)
-    layer = cur.layers[a.layer]
-    options = dict(layer.task_options)
-    if a.physics:
-        options["physics"] = dict(_option(kv) for kv in a.physics.split(","))
+    cur, layer, options, task = build_layer(
+        a.curriculum, a.layer, physics=a.physics, population=a.population,
+        scenarios=a.scenarios, generations=a.generations)
     with contextlib.redirect_stdout(io.StringIO()):
-        task = tasks.make(layer.task, cur, layer, **options)
         opt, state = _layer_search(cur, a.layer, np.asarray(cur.registry.defaults), a.seed,
                                    {}, task.evaluate)
     t_build = time.perf_counter() - t0

@@ -36,20 +36,9 @@ def main(argv=None):
         import jax
         import jax.numpy as jnp
         import numpy as np
-        import yaml
-
-        from oll import tasks
-        from oll.curriculum import Curriculum
-    spec = yaml.safe_load(open(a.curriculum))
-    spec["layers"] = [dict(l, scenarios=a.scenarios) if l["name"] == a.layer else l
-                      for l in spec["layers"]]
-    blocks = tasks.provided_blocks(list(spec.get("blocks") or {}), body_type=a.body_type)
-    cur = Curriculum.from_dict(spec, blocks=blocks)
-    reg, layer = cur.registry, cur.layers[a.layer]
-    options = {"body_type": a.body_type, **dict(layer.task_options)}
-    if a.physics:
-        options["physics"] = dict(_option(kv) for kv in a.physics.split(","))
-    task = tasks.make(layer.task, cur, layer, **options)
+    cur, _, options, task = build_layer(a.curriculum, a.layer, physics=a.physics,
+                                        body_type=a.body_type, scenarios=a.scenarios)
+    reg = cur.registry
     thetas = {"start": reg.defaults}
     if a.params:
         thetas["learned"] = reg.read_param_files(a.params)
@@ -65,6 +54,34 @@ def main(argv=None):
         out[name] = {"fitness": float(f[i]), **{k: float(np.asarray(v)[i]) for k, v in m.items()}}
     print(json.dumps(out, indent=None if a.json else 1))
     return 0
+
+
+def build_layer(curriculum_path: str, layer_name: str, physics: str = "", body_type: int = 0,
+                **budget):
+    """(curriculum, layer, task options, task) of one layer of a curriculum file, with
+    ``budget`` overrides (``scenarios=64``, ``population=...``) applied to that layer only and
+    ``physics`` given as ``key=value,...``. An unknown layer is a ``SystemExit`` naming them."""
+    import yaml
+
+    from oll import tasks
+    from oll.curriculum import Curriculum
+
+    with open(curriculum_path) as f:
+        spec = yaml.safe_load(f)
+    names = [l["name"] for l in spec["layers"]]
+    if layer_name not in names:
+        raise SystemExit(f"error: unknown layer {layer_name!r}; layers: {names}")
+    over = {k: v for k, v in budget.items() if v is not None}
+    spec["layers"] = [dict(l, **over) if l["name"] == layer_name else l for l in spec["layers"]]
+    blocks = tasks.provided_blocks(list(spec.get("blocks") or {}), body_type=body_type)
+    cur = Curriculum.from_dict(spec, blocks=blocks)
+    layer = cur.layers[layer_name]
+    options = {"body_type": body_type, **dict(layer.task_options)}
+    if physics:
+        options["physics"] = dict(_option(kv) for kv in physics.split(","))
+    with contextlib.redirect_stdout(io.StringIO()):  # "Failed to import warp"
+        task = tasks.make(layer.task, cur, layer, **options)
+    return cur, layer, options, task
 
 
 def _option(kv: str):

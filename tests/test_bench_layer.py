@@ -1,4 +1,5 @@
-"""scripts/bench_layer.py: refuses bad input at once; (slow) times a real layer on CPU."""
+"""scripts/bench_layer.py (and the layer builder it shares with eval_layer.py): bad input is
+refused at once; (slow) a real layer is timed on CPU."""
 import json
 
 import pytest
@@ -26,3 +27,10 @@ def test_times_one_real_layer(capsys):
     assert out["compile_s"] > 0 and out["s_per_generation"] > 0
     assert out["physics_steps_per_s"] == pytest.approx(4 * 800 / out["s_per_generation"], rel=1e-3)
     assert -4.0 <= out["last_mean_fitness"] <= 0.0
+
+
+def test_eval_layer_refuses_an_unknown_layer():
+    from scripts import eval_layer
+
+    with pytest.raises(SystemExit, match="unknown layer 'Kick_Sideways'"):
+        eval_layer.main(["--layer", "Kick_Sideways"])
