@@ -4,8 +4,10 @@ the start-up and compile time a training run pays before its first generation.
     python scripts/bench_layer.py --layer GetUp_Front_Primitive --population 150 --scenarios 4
     python scripts/bench_layer.py --layer GetUp_Front_Primitive --physics iterations=2 --json
 
-It builds the layer exactly as ``scripts/train.py`` does (``oll.runner``'s layer search), compiles
-one jitted epoch of ``--every`` generations ahead of time, runs ``--epochs`` epochs and reports
+It builds the layer's task (``eval_layer.build_layer``) and its search with the runner's own
+``_layer_search``, the code ``scripts/train.py`` runs (default optimiser settings; the
+evaluation, which is what costs, is the same), compiles one jitted epoch of ``--every``
+generations ahead of time, runs ``--epochs`` epochs and reports
 the fastest. Projected layer time = start-up + compile + generations x s/gen (checkpointing and
 export excluded: see docs/results.md for measured whole runs). XLA_FLAGS set by the caller are
 reported, so command-buffer or autotune experiments are recorded with their figures.

@@ -12,7 +12,7 @@ from __future__ import annotations
 import dataclasses
 import functools
 import math
-from typing import Callable
+from collections.abc import Callable
 
 import jax
 import jax.numpy as jnp
@@ -34,8 +34,6 @@ def world(body_type: int = 0, n_robots: int = 1, with_ball: bool = True, physics
     speed/accuracy choices of docs/benchmarks.md), given to a task as
     ``task_options.physics``; an unknown option raises ``ValueError`` naming the known ones.
     """
-    import dataclasses
-
     from envs.nao.model import BuildOptions
 
     physics = dict(physics or {})
@@ -46,7 +44,7 @@ def world(body_type: int = 0, n_robots: int = 1, with_ball: bool = True, physics
     return _world(body_type, n_robots, with_ball, tuple(sorted(physics.items())))
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _world(body_type, n_robots, with_ball, physics_items):
     import contextlib
     import io
