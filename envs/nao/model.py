@@ -38,6 +38,7 @@ import mujoco
 import numpy as np
 
 from envs.nao import constants as C
+from envs.nao.solver import EXACT_LINESEARCH_TAG
 
 # --------------------------------------------------------------------------------------
 # small helpers
@@ -91,6 +92,10 @@ class BuildOptions:
     ls_iterations: int = 20
     solver: str = "Newton"
     cone: str = "pyramidal"
+    # MJX line search: "exact" (envs/nao/solver.py: one sort instead of ls_iterations
+    # sequential steps; needs Newton + pyramidal) or "mjx" (MJX's own, as the
+    # runs in results/ up to 2026-12-13 used). MuJoCo C always uses its own search.
+    linesearch: str = "exact"
     # servo constraint: time constant (clamped by MuJoCo to >= 2 timestep) and impedance
     servo_timeconst: float = 0.0  # 0 -> 2 * timestep (the stiffest MuJoCo allows)
     servo_impedance: float = 0.99
@@ -316,6 +321,14 @@ def build_mjcf(body_type=0, n_robots: int = 1, with_ball: bool = True,
                         ls_iterations=str(o.ls_iterations), solver=o.solver, cone=o.cone,
                         integrator="Euler", gravity="0 0 -9.81")
     ET.SubElement(opt, "flag", eulerdamp="disable")  # only the ball's tiny drag is damping
+    if o.linesearch not in ("exact", "mjx"):
+        raise ValueError(f"linesearch must be 'exact' or 'mjx', got {o.linesearch!r}")
+    if o.linesearch == "exact":
+        if (o.solver, o.cone) != ("Newton", "pyramidal"):
+            raise ValueError("linesearch='exact' needs solver='Newton' and cone='pyramidal' "
+                             "(or pass linesearch='mjx')")
+        custom = ET.SubElement(root, "custom")  # read by envs.nao.solver.uses_exact_linesearch
+        ET.SubElement(custom, "numeric", name=EXACT_LINESEARCH_TAG, data="1")
     vis = ET.SubElement(root, "visual")
     ET.SubElement(vis, "global", offwidth="640", offheight="480")
     ET.SubElement(vis, "headlight", ambient="0.4 0.4 0.4", diffuse="0.6 0.6 0.6")

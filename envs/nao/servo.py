@@ -28,6 +28,7 @@ import numpy as np
 from flax import struct
 
 from envs.nao import constants as C
+from envs.nao.solver import uses_exact_linesearch
 
 KP_RELEASE = 0.15 * 180.0 / math.pi  # (rad/s) per rad of error
 KD_RELEASE = 0.01 * 180.0 / math.pi
@@ -74,6 +75,8 @@ class ServoRows:
     ctrl_hi: Any
     dof: np.ndarray = struct.field(pytree_node=False)  # (nfric,) dof of each friction row
     act_of_row: np.ndarray = struct.field(pytree_node=False)  # (nfric,) actuator of that dof
+    # MJX only: solve with envs.nao.solver's exact line search (the model asks for it)
+    exact_linesearch: bool = struct.field(pytree_node=False, default=False)
 
 
 def servo_rows(m) -> ServoRows:
@@ -95,7 +98,8 @@ def servo_rows(m) -> ServoRows:
     dmax = xp.clip(solimp[:, 1], mujoco.mjMINIMP, mujoco.mjMAXIMP)
     b = 2.0 / (dmax * tc)
     cr = m.actuator_ctrlrange
-    return ServoRows(b=b, ctrl_lo=cr[:, 0], ctrl_hi=cr[:, 1], dof=dofs, act_of_row=act_of_row)
+    return ServoRows(b=b, ctrl_lo=cr[:, 0], ctrl_hi=cr[:, 1], dof=dofs, act_of_row=act_of_row,
+                     exact_linesearch=uses_exact_linesearch(m))
 
 
 def servo_aref_shift(rows: ServoRows, ctrl, xp=jnp):
@@ -106,9 +110,13 @@ def servo_aref_shift(rows: ServoRows, ctrl, xp=jnp):
 
 
 def physics_step_mjx(m, d, rows: ServoRows):
-    """One MJX physics step with the velocity servo (replaces mjx.step; Euler integrator)."""
+    """One MJX physics step with the velocity servo (replaces mjx.step; Euler integrator).
+    The constraint solve is MJX's, or envs.nao.solver's exact line search when the model
+    was built with it (BuildOptions.linesearch, the default)."""
     from mujoco import mjx
-    from mujoco.mjx._src import solver
+    from mujoco.mjx._src import solver as mjx_solver
+
+    from envs.nao import solver as exact_solver
 
     d = mjx.fwd_position(m, d)
     d = mjx.fwd_velocity(m, d)
@@ -117,7 +125,7 @@ def physics_step_mjx(m, d, rows: ServoRows):
     d = d.tree_replace({"_impl.efc_aref": aref})
     d = mjx.fwd_actuation(m, d)
     d = mjx.fwd_acceleration(m, d)
-    d = solver.solve(m, d)
+    d = (exact_solver if rows.exact_linesearch else mjx_solver).solve(m, d)
     return mjx.euler(m, d)
 
 
