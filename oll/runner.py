@@ -155,7 +155,8 @@ def _run_identity(curriculum, seed, layers, optimizer=None):
     """The layers a run trains, in order, and the identity its checkpoints must carry.
 
     The optimiser settings are part of it (they change the search), except ``devices``:
-    the result does not depend on how many devices evaluate it."""
+    the result does not depend on how many devices evaluate it; so are the task packages'
+    registered defaults (``oll.tasks.register_defaults``: the physics options)."""
     order = list(curriculum.order)
     if layers:
         unknown = [n for n in layers if n not in curriculum.layers]
@@ -165,7 +166,8 @@ def _run_identity(curriculum, seed, layers, optimizer=None):
     identity = {"curriculum": curriculum.fingerprint(), "seed": int(seed),
                 "layers": order, "registry_size": curriculum.registry.size,
                 "optimizer": {k: v for k, v in sorted((optimizer or {}).items())
-                              if k != "devices"}}
+                              if k != "devices"},
+                "defaults": task_registry.result_defaults()}
     return order, identity
 
 
@@ -191,6 +193,7 @@ def export_latest(curriculum: Curriculum, run_dir: str, seed: int = 0,
     """
     reg = curriculum.registry
     _, identity = _run_identity(curriculum, seed, layers, optimizer)
+    identity.pop("defaults")  # exporting simulates nothing: any physics defaults will do
     ckpt = Checkpointer(os.path.join(run_dir, "checkpoints"), identity)
     try:
         step = ckpt.latest_step()

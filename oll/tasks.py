@@ -14,6 +14,7 @@ from typing import Any, Callable
 
 _FACTORIES: dict[str, Callable] = {}
 _BLOCK_PROVIDERS: list[Callable] = []
+_DEFAULTS: dict[str, Callable[[], dict]] = {}
 
 
 class TaskError(LookupError):
@@ -46,6 +47,24 @@ def register_blocks(provider: Callable):
     if provider not in _BLOCK_PROVIDERS:
         _BLOCK_PROVIDERS.append(provider)
     return provider
+
+
+def register_defaults(name: str):
+    """Decorator: ``fn() -> dict`` (JSON-able) of defaults that results depend on without a
+    curriculum saying so (e.g. the physics options of ``envs``). They join every run's
+    checkpoint identity, so a run is never resumed under different defaults."""
+
+    def deco(fn):
+        _DEFAULTS[name] = fn
+        return fn
+
+    return deco
+
+
+def result_defaults() -> dict:
+    """Every registered provider's defaults, by provider name."""
+    _import_providers()
+    return {name: fn() for name, fn in sorted(_DEFAULTS.items())}
 
 
 def provided_blocks(names, **options) -> dict:

@@ -148,3 +148,30 @@ def test_resume_with_other_optimizer_settings_is_refused(tmp_path):
         run(cur, tmp_path, optimizer={"bound_penalty": 0.0})
     done = run(cur, tmp_path, optimizer={"bound_penalty": 1.0, "devices": 1})
     assert done.completed == ["Sub_A", "Sub_B", "Joint"]
+
+
+def test_resume_under_other_physics_defaults_is_refused(tmp_path, monkeypatch):
+    """The task packages' defaults (the physics options) are part of a run's identity: a
+    checkpoint written under other defaults, or before they were recorded, is refused."""
+    from oll import tasks
+
+    cur = small_curriculum()
+    run(cur, tmp_path, stop_after_generations=4)
+    with monkeypatch.context() as mp:
+        mp.setitem(tasks._DEFAULTS, "envs.physics", lambda: {"linesearch": "mjx"})
+        with pytest.raises(CheckpointError, match="belongs to another run: defaults"):
+            run(cur, tmp_path)
+    with monkeypatch.context() as mp:  # what a checkpoint of an older version records
+        from oll.checkpoint import Checkpointer
+
+        real = Checkpointer.save
+
+        def save_without_defaults(self, *a, **kw):
+            self.identity.pop("defaults", None)
+            return real(self, *a, **kw)
+
+        mp.setattr(Checkpointer, "save", save_without_defaults)
+        run(cur, tmp_path / "old", stop_after_generations=4)
+    with pytest.raises(CheckpointError, match="records no 'defaults'"):
+        run(cur, tmp_path / "old")
+    assert run(cur, tmp_path).completed == ["Sub_A", "Sub_B", "Joint"]

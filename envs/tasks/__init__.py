@@ -5,7 +5,17 @@ their parameter blocks (the skill library's ``$parameters``), so a curriculum su
 ``configs/curriculum/oll2014.yaml`` gets real defaults, bounds and scales for them.
 """
 from envs.tasks import skill_tasks  # noqa: F401  (registers the tasks)
-from oll.tasks import register_blocks
+from oll.tasks import register_blocks, register_defaults
+
+
+@register_defaults("envs.physics")
+def physics_defaults():
+    """The default physics options (envs.nao.model.BuildOptions) every task builds on."""
+    import dataclasses
+
+    from envs.nao.model import BuildOptions
+
+    return dataclasses.asdict(BuildOptions())
 
 # registry block -> (library skill providing it, which part)
 SKILL_BLOCKS = {
