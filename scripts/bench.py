@@ -31,11 +31,13 @@ sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
 
 # name -> (build options, with_ball, description)
 VARIANTS = {
-    "default": ({}, False, "all 13 colliders vs floor, 5 ms, Newton 4 it / 20 ls"),
+    "default": ({}, False, "all 13 colliders vs floor, 5 ms, Newton 4 it, exact line search"),
+    "mjxls": ({"linesearch": "mjx"}, False, "default with MJX's own line search (20 steps)"),
     "ball": ({}, True, "default + ball (13 ball pairs, ball-floor condim 6)"),
     "it1": ({"iterations": 1}, False, "default, 1 Newton iteration"),
     "it2": ({"iterations": 2}, False, "default, 2 Newton iterations"),
-    "ls10": ({"ls_iterations": 10}, False, "default, 10 line-search iterations"),
+    "ls10": ({"ls_iterations": 10, "linesearch": "mjx"}, False,
+             "MJX's line search with 10 iterations"),
     "legs": ({"floor_contacts": "legs"}, False, "8 colliders vs floor (torso, head, legs)"),
     "feet": ({"floor_contacts": "feet"}, False, "feet only vs floor"),
     "dt10": ({"timestep": 0.01}, False, "10 ms step (2 substeps)"),
@@ -86,6 +88,7 @@ def bench_one(variant, batch, cycles, repeats=2):
 
     from envs import rollout as R
     from envs.nao import build_model
+    from envs.nao.solver import uses_exact_linesearch
 
     mjx = _quiet_import_mjx()
     opts, ball, _ = VARIANTS[variant]
@@ -111,6 +114,7 @@ def bench_one(variant, batch, cycles, repeats=2):
         "variant": variant, "batch": batch, "cycles": cycles, "substeps": n_sub,
         "timestep": float(m.opt.timestep), "iterations": int(m.opt.iterations),
         "ls_iterations": int(m.opt.ls_iterations), "npair": int(m.npair),
+        "linesearch": "exact" if uses_exact_linesearch(m) else "mjx",
         "compile_s": round(first - run, 2), "run_s": round(run, 4),
         "steps_per_s": round(steps / run), "cycles_per_s": round(batch * cycles / run),
         "fallen": float(np.mean(np.asarray(met.fallen))),

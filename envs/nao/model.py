@@ -88,7 +88,8 @@ class BuildOptions:
 
     timestep: float = 0.005  # 4 substeps per 20 ms agent cycle
     iterations: int = 4  # constraint solver iterations (Newton; converges in 1-3 here)
-    # line-search iterations: the servo rows need ~20 (8 gave cm-level errors on C vs 100)
+    # line-search iterations of MuJoCo C (and of MJX's own search, linesearch="mjx"): the
+    # servo rows need ~20 (8 gave cm-level errors on C vs 100)
     ls_iterations: int = 20
     solver: str = "Newton"
     cone: str = "pyramidal"
