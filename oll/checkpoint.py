@@ -74,9 +74,8 @@ class Checkpointer:
                 raise CheckpointError(
                     f"checkpoint {step} in {self.directory} records no {k!r}: it was written "
                     f"by an older version, whose {k} may differ from this run's ({want!r}; "
-                    "for 'defaults': runs before the exact MJX line search used "
-                    "linesearch='mjx'). It cannot be resumed safely; the checkpoint was not "
-                    "touched (scripts/export_run.py still exports it).")
+                    "docs/oll.md says what changed). It cannot be resumed safely; the "
+                    "checkpoint was not touched (scripts/export_run.py still exports it).")
             got = saved.get(k)
             if got != want:
                 raise CheckpointError(
