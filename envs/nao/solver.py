@@ -104,7 +104,7 @@ def exact_step(a, v, D, lo, hi, g1, g2):
     return jnp.where(jnp.isfinite(alpha) & (g2 > 0), alpha, 0.0)
 
 
-def _linesearch(m, d, ctx):
+def _linesearch(m, d, ctx, lo, hi):
     from mujoco.mjx._src import support
 
     p = ctx.search
@@ -112,7 +112,6 @@ def _linesearch(m, d, ctx):
     jv = d._impl.efc_J @ p
     g1 = jnp.dot(p, ctx.Ma) - jnp.dot(p, d.qfrc_smooth)
     g2 = 0.5 * jnp.dot(p, mv)
-    lo, hi = _row_bounds(m, d)
     alpha = exact_step(ctx.Jaref, jv, d._impl.efc_D, lo, hi, g1, g2)
     return ctx.replace(qacc=ctx.qacc + alpha * p, Ma=ctx.Ma + alpha * mv,
                        Jaref=ctx.Jaref + alpha * jv)
@@ -133,6 +132,7 @@ def solve(m, d):
         smooth = Context.create(m, d.replace(qacc=d.qacc_smooth), grad=False)
         qacc = jnp.where(warm.cost < smooth.cost, d.qacc_warmstart, d.qacc_smooth)
     ctx = Context.create(m, d.replace(qacc=qacc))
+    lo, hi = _row_bounds(m, d)  # fixed for the whole solve
 
     def not_done(ctx):
         improvement = mjx_solver._rescale(m, d, ctx.prev_cost - ctx.cost)
@@ -141,7 +141,7 @@ def solve(m, d):
                 & (gradient >= m.opt.tolerance))
 
     def newton_iteration(ctx):
-        ctx = _linesearch(m, d, ctx)
+        ctx = _linesearch(m, d, ctx, lo, hi)
         ctx = mjx_solver._update_constraint(m, d, ctx)
         ctx = mjx_solver._update_gradient(m, d, ctx)
         return ctx.replace(search=-ctx.Mgrad, solver_niter=ctx.solver_niter + 1)
