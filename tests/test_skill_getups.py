@@ -19,7 +19,6 @@ FACE_DOWN = {"getup_front": True, "getup_back": False}
 
 @pytest.fixture(scope="module")
 def world():
-    pytest.importorskip("envs.nao.sim")
     from envs.skills import sim as S
 
     return S.make_world(0, with_ball=True)

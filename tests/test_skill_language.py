@@ -188,7 +188,7 @@ def test_parameter_order_defaults_bounds():
 
 
 def test_to_blocks_with_registry():
-    params = pytest.importorskip("oll.params")
+    from oll import params
     s = C.compile_text(SAMPLE, VALUES)["KICK_LEFT"]
     blocks = s.to_blocks("kick")
     assert all(isinstance(b, params.ParamBlock) for b in blocks)

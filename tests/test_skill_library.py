@@ -71,7 +71,6 @@ def test_fall_detector_and_getup_choice():
 
 @pytest.fixture(scope="module")
 def world():
-    pytest.importorskip("envs.nao.sim")
     from envs.skills import sim as S
 
     return S.make_world(0)
@@ -128,7 +127,6 @@ def test_getups_stand_within_4s_and_stay_standing(world, name, face_down, push):
 
 
 def test_evaluate_cli_prints_one_json_object():
-    pytest.importorskip("envs.nao.sim")
     r = subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "evaluate.py"), "kick_fast",
                         "--body-type", "0", "--json", "--after", "1"],
                        capture_output=True, text=True, timeout=300)
@@ -144,7 +142,7 @@ def test_fast_kick_in_the_mjx_rollout():
     import jax
     import jax.numpy as jnp
 
-    rollout = pytest.importorskip("envs.rollout")
+    from envs import rollout
     from mujoco import mjx
 
     from envs.nao.model import build_model

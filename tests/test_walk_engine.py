@@ -61,7 +61,7 @@ def test_hand_tuned_sets_within_bounds(body_type):
 
 
 def test_registry_block():
-    oll_params = pytest.importorskip("oll.params")
+    from oll import params as oll_params
     block = walk.walk_param_block("walk_goto_target", 0)
     assert isinstance(block, oll_params.ParamBlock)
     assert block.names == walk.WALK_PARAM_NAMES
