@@ -22,7 +22,19 @@ import numpy as np
 
 
 class ParamError(ValueError):
-    """Bad parameter input: unknown name, wrong length, out-of-bounds value, duplicate block."""
+    """Bad parameter input: unknown name, wrong length, out-of-bounds value, duplicate block.
+
+    Errors in a parameter file carry their place: ``file``, ``line`` and ``col`` (1-based;
+    ``line`` 0 for the file as a whole) and the bare ``message``; ``str()`` reads
+    ``file:line:col: message`` (or ``file: message``)."""
+
+    def __init__(self, message: str, file=None, line: int = 0, col: int = 0):
+        self.file, self.line, self.col, self.message = file, line, col, message
+        if file is None:
+            super().__init__(message)
+        else:
+            where = f"{file}:{line}:{col}" if line else f"{file}"
+            super().__init__(f"{where}: {message}")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -255,14 +267,18 @@ class Registry:
     def read_param_files(self, paths, theta=None, strict=True) -> np.ndarray:
         """Apply parameter files in order (later override earlier) onto ``theta``/defaults.
 
-        Unknown names raise when ``strict`` (the default); values are bounds-checked.
+        Unknown names raise when ``strict`` (the default), naming the closest known ones;
+        values are bounds-checked; ``read_param_lines`` says what else is refused.
         """
         theta = np.array(self.defaults if theta is None else theta, dtype=np.float64)
         for path in [paths] if isinstance(paths, (str, os.PathLike)) else paths:
-            for name, value, where in read_param_file(path):
+            for line in read_param_lines(path):
+                name, value, where = line.name, line.value, line.where
                 if name not in self._index:
                     if strict:
-                        raise ParamError(f"{where}: unknown parameter {name!r}")
+                        raise ParamError(f"unknown parameter {name!r}"
+                                         f"{closest_names(name, self.names)}",
+                                         line.file, line.line, line.col)
                     continue
                 i = self._index[name]
                 _check_bounds("theta", [name], np.array([value]), self.lower[i:i + 1],
@@ -271,28 +287,100 @@ class Registry:
         return theta
 
 
-def read_param_file(path) -> list[tuple[str, float, str]]:
-    """Parse a parameter file into ``(name, value, "file:line")`` triples.
+@dataclasses.dataclass(frozen=True)
+class ParamLine:
+    """One ``name value`` line of a parameter file and where it stands (``col``: the name's)."""
+
+    name: str
+    value: float
+    file: str
+    line: int
+    col: int
+
+    @property
+    def where(self) -> str:
+        return f"{self.file}:{self.line}"
+
+
+def _text_of(path: str) -> str:
+    """The file as text; unreadable, binary or non-UTF-8 files raise naming file:line:col."""
+    try:
+        with open(path, "rb") as f:
+            data = f.read()
+    except OSError as e:
+        raise ParamError(f"cannot read the parameter file: {e.strerror or e}", path) from None
+
+    def place(i):
+        start = data.rfind(b"\n", 0, i) + 1
+        return data.count(b"\n", 0, i) + 1, i - start + 1
+
+    if b"\0" in data:
+        raise ParamError("binary data (a NUL byte), not a parameter file", path,
+                         *place(data.index(b"\0")))
+    try:
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError as e:
+        raise ParamError(f"not UTF-8 text (byte 0x{data[e.start]:02x})", path,
+                         *place(e.start)) from None
+
+
+def read_param_lines(path) -> list[ParamLine]:
+    """Parse a parameter file: the one reader of the format (the skills' defaults use it too).
 
     Format: one ``name<TAB>value`` (or whitespace-separated) pair per line; ``#`` starts a
-    comment; blank lines are ignored. Malformed lines raise with file and line number.
+    comment; blank lines are ignored; a leading ``$`` on a name (the skill language's sigil)
+    is dropped. Each name appears once per file (a repeated line is a slip, not an
+    override: files are layered by giving several), each value is a finite number. Anything
+    else -- a missing, binary or non-UTF-8 file too -- raises ``ParamError`` naming
+    file:line:col.
     """
-    out = []
-    with open(path) as f:
-        for lineno, raw in enumerate(f, 1):
-            line = raw.split("#", 1)[0].strip()
-            if not line:
-                continue
-            parts = line.split("\t") if "\t" in line else line.split()
-            parts = [p.strip() for p in parts if p.strip()]
-            where = f"{path}:{lineno}"
-            if len(parts) != 2:
-                raise ParamError(f"{where}: expected 'name<TAB>value', got {raw.rstrip()!r}")
-            try:
-                value = float(parts[1])
-            except ValueError:
-                raise ParamError(f"{where}: value {parts[1]!r} is not a number") from None
-            if not math.isfinite(value):
-                raise ParamError(f"{where}: value {parts[1]!r} is not finite")
-            out.append((parts[0], value, where))
+    path = os.fspath(path)
+    out, seen = [], {}
+    for lineno, raw in enumerate(_text_of(path).split("\n"), 1):
+        body = raw.rstrip("\r").split("#", 1)[0]
+        stripped = body.strip()
+        if not stripped:
+            continue
+        parts = [p for p in (stripped.split("\t") if "\t" in stripped else stripped.split())
+                 if p.strip()]
+        cols, at = [], 0
+        for part in parts:
+            at = body.index(part.strip(), at)
+            cols.append(at + 1)
+            at += len(part.strip())
+        parts = [p.strip() for p in parts]
+        fail = lambda msg, col: ParamError(msg, path, lineno, col)
+        if len(parts) == 1:
+            raise fail(f"expected a value after parameter name '{parts[0]}' (expected "
+                       "'name<TAB>value')", cols[0] + len(parts[0]))
+        if len(parts) > 2:
+            raise fail(f"expected 'name<TAB>value', got {stripped!r}", cols[2])
+        name, text = parts[0][1:] if parts[0].startswith("$") else parts[0], parts[1]
+        if not name:
+            raise fail("expected a parameter name after '$'", cols[0] + 1)
+        try:
+            value = float(text)
+        except ValueError:
+            raise fail(f"expected a number for {name}, found {text!r}, which is not a number",
+                       cols[1]) from None
+        if not math.isfinite(value):
+            raise fail(f"value {text!r} of {name} is not finite", cols[1])
+        if name in seen:
+            raise fail(f"parameter {name!r} is set twice (first at line {seen[name]}); a file "
+                       "gives each name once", cols[0])
+        seen[name] = lineno
+        out.append(ParamLine(name, value, path, lineno, cols[0]))
     return out
+
+
+def read_param_file(path) -> list[tuple[str, float, str]]:
+    """``(name, value, "file:line")`` triples of a parameter file (see ``read_param_lines``)."""
+    return [(p.name, p.value, p.where) for p in read_param_lines(path)]
+
+
+def closest_names(name: str, known, n: int = 3) -> str:
+    """``"; closest: 'a', 'b'"`` (difflib) to append to an unknown-name error, or ``""``."""
+    import difflib
+
+    close = difflib.get_close_matches(name, list(known), n=n, cutoff=0.6)
+    return f"; closest: {', '.join(repr(c) for c in close)}" if close else ""
