@@ -1,78 +1,48 @@
-"""Parameter files: one ``name<TAB>value`` per line; later files override earlier ones.
+"""Parameter files of the skills: one ``name<TAB>value`` per line; later files override
+earlier ones.
 
-Blank lines and ``#`` comments are allowed; a leading ``$`` on a name is accepted and dropped.
-This is the skill package's own reader; when ``oll.params`` provides one with the same
-format, :func:`read_param_file` defers to it.
+The format is the project's (``oll.params.read_param_lines``: comments, a leading ``$``
+dropped, one line per name, finite values, UTF-8); this module adds the skill language's
+rule that names are identifiers, and reports every error as a :class:`SkillSyntaxError`
+naming file:line:col, like the skill files themselves.
 """
 from __future__ import annotations
 
-import math
-import os
+import re
+
+from oll.params import ParamError, read_param_lines
 
 from .language import Loc, SkillSyntaxError
+
+_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
 
 
 def read_param_file_locs(path) -> dict:
     """{name: (value, Loc)} of one parameter file."""
-    path = str(path)
+    try:
+        lines = read_param_lines(path)
+    except ParamError as e:
+        raise SkillSyntaxError(Loc(str(e.file), e.line, e.col), e.message) from None
     out = {}
-    with open(path, encoding="utf-8") as f:
-        for lineno, raw in enumerate(f, start=1):
-            line = raw.split("#", 1)[0].rstrip("\r\n")
-            if not line.strip():
-                continue
-            stripped = line.lstrip()
-            col0 = len(line) - len(stripped) + 1
-            parts = stripped.split(None, 1)
-            if len(parts) != 2:
-                raise SkillSyntaxError(
-                    Loc(path, lineno, col0 + len(stripped)),
-                    f"expected a value after parameter name '{parts[0]}' (name<TAB>value)",
-                )
-            name, value = parts[0], parts[1].strip()
-            if name.startswith("$"):
-                name = name[1:]
-            if not name or not (name[0].isalpha() or name[0] == "_") or not all(
-                c.isalnum() or c == "_" for c in name
-            ):
-                raise SkillSyntaxError(Loc(path, lineno, col0), f"invalid parameter name '{parts[0]}'")
-            vcol = line.index(value, col0 - 1 + len(parts[0])) + 1
-            try:
-                v = float(value)
-            except ValueError:
-                raise SkillSyntaxError(
-                    Loc(path, lineno, vcol), f"expected a number for {name}, found '{value}'"
-                ) from None
-            if not math.isfinite(v):
-                raise SkillSyntaxError(Loc(path, lineno, vcol), f"value of {name} is not finite")
-            out[name] = (v, Loc(path, lineno, col0))
+    for p in lines:
+        if not _NAME.fullmatch(p.name):
+            raise SkillSyntaxError(Loc(p.file, p.line, p.col), f"invalid parameter name '{p.name}'")
+        out[p.name] = (p.value, Loc(p.file, p.line, p.col))
     return out
-
-
-def _own_read_param_file(path) -> dict:
-    return {k: v for k, (v, _) in read_param_file_locs(path).items()}
 
 
 def read_param_file(path) -> dict:
     """{name: float} of one parameter file."""
-    try:  # the project's registry owns the format once it exists
-        from oll import params as _p  # noqa: WPS433
-
-        fn = getattr(_p, "read_param_file", None)
-        if fn is not None:  # (name, value, "file:line") triples
-            return {str(n).lstrip("$"): float(v) for n, v, *_ in fn(path)}
-    except ImportError:
-        pass
-    return _own_read_param_file(path)
+    return {k: v for k, (v, _) in read_param_file_locs(path).items()}
 
 
 def read_param_files_locs(paths) -> dict:
-    """{name: (value, Loc)} merged over several files, later ones overriding earlier ones;
-    paths that do not exist are skipped (an optional per-body-type file, say)."""
+    """{name: (value, Loc)} merged over several files, later ones overriding earlier ones.
+    Every file must exist: a missing one is an error, never skipped (optional per-body-type
+    files are picked by ``compiler.library_files``)."""
     out = {}
     for p in paths:
-        if p is not None and os.path.exists(p):
-            out.update(read_param_file_locs(p))
+        out.update(read_param_file_locs(p))
     return out
 
 
