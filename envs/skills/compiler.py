@@ -22,6 +22,7 @@ A mirrored skill has its source's parameters, in the same order.
 """
 from __future__ import annotations
 
+import difflib
 import math
 import os
 from dataclasses import dataclass
@@ -382,7 +383,26 @@ def _const(e: L.Expr, what: str) -> float:
     ps = L.expr_params(e)
     if ps:
         raise L.SkillSyntaxError(e.loc, f"{what} must be a constant, found ${ps[0]}")
-    return L.evaluate(e)
+    return L.check_value(e, L.evaluate(e), what)
+
+
+def _check_at_defaults(skill: L.Skill, values: dict):
+    """Targets, scales, waits and the ballpose evaluated at the defaults: finite, within
+    +-MAX_MAGNITUDE, waits >= 0 (a constant is checked when parsed; this catches parameters
+    and constant arithmetic such as ``1e5 * 1e5``)."""
+    for kf in skill.keyframes:
+        for m in kf.macros:
+            if isinstance(m, L.Wait):
+                L.check_wait(m.seconds, L.evaluate(m.seconds, values),
+                             "wait time at the defaults")
+            elif isinstance(m, (L.SetTarget, L.IncTarget, L.SetScale)):
+                what = "scale" if isinstance(m, L.SetScale) else "target"
+                for eff, e in m.pairs:
+                    L.check_value(e, L.evaluate(e, values), f"{what} of {eff}")
+    bp = skill.ballpose
+    for label, e in (() if bp is None else (("x", bp.x), ("y", bp.y), ("theta", bp.theta))):
+        if e is not None:
+            L.check_value(e, L.evaluate(e, values), f"ballpose {label}")
 
 
 def _check_division(e: L.Expr):
@@ -505,6 +525,7 @@ def compile_skill(
     unit.extend([1.0, 1.0, _DEG])
     for e in exprs:
         _check_division(e)
+    _check_at_defaults(skill, dict(zip(names, defaults)))
     program = ExprProgram(exprs, index, np.array(unit))
     return CompiledSkill(
         name=skill.name,
@@ -527,9 +548,17 @@ def compile_skill(
 
 def compile_file(skill_file: L.SkillFile, param_files=(), **kw) -> dict:
     """{skill name: CompiledSkill} for every skill of a parsed file (reflections included);
-    parameter files are merged in order, later ones overriding earlier ones."""
+    parameter files are merged in order, later ones overriding earlier ones. A name in a
+    parameter file that the skill file does not declare is an error (a misspelt name would
+    otherwise be ignored and the default used)."""
     values = read_param_files_locs(param_files)
     decls = skill_file.params
+    for name, (_, loc) in values.items():
+        if name not in decls:
+            close = difflib.get_close_matches(name, list(decls), n=3)
+            hint = f"; closest: {', '.join('$' + c for c in close)}" if close else ""
+            raise L.SkillSyntaxError(loc, f"unknown parameter {name}: {skill_file.path} "
+                                     f"declares no PARAM ${name}{hint}")
     out = {}
     for name, sk in skill_file.skills().items():
         order = None

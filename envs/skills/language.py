@@ -27,6 +27,12 @@ in a row (``PARAM``, ``ballpose``) label each one.
 Expressions are parsed into a small tree (never ``eval``); ``compiler.py`` turns them into
 array programs. Every error is a :class:`SkillSyntaxError` naming file, line, column and
 what was expected.
+
+Numbers are bounded: every literal, and every bound, scale, target and wait a skill
+compiles to, lies within +-``MAX_MAGNITUDE`` (1e6). Degrees, seconds, metres and controller
+scales never come near it, so anything beyond (``1e30``, ``1e400`` = inf) is a typo; float32,
+the engine's precision, still holds every integer up to 1.6e7 exactly. Waits are never
+negative (a constant one is refused here, one with parameters at its defaults when compiled).
 """
 from __future__ import annotations
 
@@ -82,6 +88,9 @@ def mirror_group(group: str) -> str:
     return group
 
 
+MAX_MAGNITUDE = 1e6  # bound on every number of a skill (see the module docstring)
+_MAX_TEXT = f"+-{MAX_MAGNITUDE:.0e}".replace("e+0", "e")  # "+-1e6"
+
 # ----------------------------------------------------------------------------------------
 # Errors and source locations
 # ----------------------------------------------------------------------------------------
@@ -93,8 +102,8 @@ class Loc:
     line: int
     col: int
 
-    def __str__(self):
-        return f"{self.file}:{self.line}:{self.col}"
+    def __str__(self):  # line 0: the file as a whole (it cannot be read, say)
+        return f"{self.file}:{self.line}:{self.col}" if self.line else str(self.file)
 
 
 class SkillSyntaxError(ValueError):
@@ -419,7 +428,11 @@ class _Parser:
         t = self.tok
         if t.kind == "num":
             self.advance()
-            return Num(float(t.text), loc=t.loc)
+            value = float(t.text)
+            if not abs(value) <= MAX_MAGNITUDE:
+                raise SkillSyntaxError(t.loc, f"number {t.text} is out of range: numbers in a "
+                                       f"skill lie within {_MAX_TEXT}")
+            return Num(value, loc=t.loc)
         if t.kind == "param":
             self.advance()
             return Param(t.text, loc=t.loc)
@@ -560,6 +573,8 @@ class _Parser:
         name = kw.text
         if name == "wait":
             e = self.expr()
+            if not expr_params(e):
+                check_wait(e, evaluate(e))
             self.expect_word("end", "after the wait time")
             return Wait(e, loc=kw.loc)
         if name == "reset":
@@ -653,6 +668,24 @@ def evaluate(e: Expr, values: Optional[dict] = None) -> float:
     if b == 0.0:
         raise SkillSyntaxError(e.loc or Loc("<expr>", 0, 0), "division by zero")
     return a / b
+
+
+def check_value(e: Expr, value: float, what: str) -> float:
+    """``value`` (what ``e`` evaluates to) if finite and within +-MAX_MAGNITUDE, else an error
+    at ``e``'s place naming ``what`` it is."""
+    if not abs(value) <= MAX_MAGNITUDE:
+        raise SkillSyntaxError(e.loc or Loc("<expr>", 0, 0), f"{what} is {value:g}, out of "
+                               f"range: values in a skill lie within {_MAX_TEXT}")
+    return value
+
+
+def check_wait(e: Expr, seconds: float, what: str = "wait time") -> float:
+    """A keyframe's wait in seconds, refused when negative or out of range."""
+    check_value(e, seconds, what)
+    if seconds < 0:
+        raise SkillSyntaxError(e.loc or Loc("<expr>", 0, 0),
+                               f"{what} is {seconds:g} s: a keyframe cannot last less than 0 s")
+    return seconds
 
 
 def negate(e: Expr) -> Expr:
