@@ -29,7 +29,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from oll.layers import PARADIGMS, CurriculumError, Layer, classify
+from oll.layers import PARADIGMS, CurriculumError, Layer, is_integer, classify
 from oll.params import ParamBlock, ParamError, Registry
 
 _BLOCK_FIELDS = {"size", "names", "params", "default", "lower", "upper", "scale", "description"}
@@ -46,6 +46,9 @@ def block_from_spec(name: str, spec: Mapping[str, Any]) -> ParamBlock:
     if "names" in spec:
         names = tuple(spec["names"])
     elif "size" in spec:
+        if not is_integer(spec["size"]) or spec["size"] < 1:
+            raise CurriculumError(f"block {name!r}: size must be an integer >= 1, got "
+                                  f"{spec['size']!r}")
         names = tuple(f"p{i}" for i in range(int(spec["size"])))
     else:
         raise CurriculumError(f"block {name!r}: give 'size', 'names' or 'params'")
@@ -55,6 +58,28 @@ def block_from_spec(name: str, spec: Mapping[str, Any]) -> ParamBlock:
     col = lambda k, d: np.broadcast_to(np.asarray(spec.get(k, d), dtype=float), (n,))
     return ParamBlock(name, names, col("default", 0.0), col("lower", -1.0), col("upper", 1.0),
                       col("scale", 0.1))
+
+
+def _check_shape(d):
+    """The sections of a curriculum mapping have the right kinds (else one line naming the
+    section): an empty file, a list, or ``layers:`` given as a mapping stop here."""
+    if d is None:
+        raise CurriculumError("empty curriculum: expected a mapping with 'blocks' and 'layers'")
+    if not isinstance(d, Mapping):
+        raise CurriculumError(f"a curriculum is a mapping (name, blocks, layers, ...), got a "
+                              f"{type(d).__name__}")
+    layers = d.get("layers")
+    if not layers:
+        raise CurriculumError("curriculum has no layers")
+    if not isinstance(layers, (list, tuple)):
+        raise CurriculumError(f"layers: expected a list of layers, got a {type(layers).__name__}")
+    for key in ("blocks", "layer_defaults", "variants"):
+        if d.get(key) is not None and not isinstance(d[key], Mapping):
+            raise CurriculumError(f"{key}: expected a mapping, got a {type(d[key]).__name__}")
+    for bname, bspec in (d.get("blocks") or {}).items():
+        if bspec is not None and not isinstance(bspec, Mapping):
+            raise CurriculumError(f"block {bname!r}: expected a mapping (size, names, lower, "
+                                  f"...), got {bspec!r}")
 
 
 @dataclasses.dataclass
@@ -98,12 +123,11 @@ class Curriculum:
         masks or edges (open, reopen, uses, seeds, after) -- e.g. the same joint layer as
         SLL, CLL or PCLL for an equal-budget comparison.
         """
+        _check_shape(d)
         d = dict(d)
         unknown = set(d) - {"name", "layer_defaults", "blocks", "layers", "description", "variants"}
         if unknown:
             raise CurriculumError(f"curriculum: unknown top-level key(s) {sorted(unknown)}")
-        if not d.get("layers"):
-            raise CurriculumError("curriculum has no layers")
         if variant is not None:
             variants = d.get("variants") or {}
             if variant not in variants:
@@ -121,13 +145,18 @@ class Curriculum:
             d["name"] = f"{d.get('name', 'curriculum')}[{variant}]"
         blk = []
         for bname, bspec in (d.get("blocks") or {}).items():
-            real = (blocks or {}).get(bname)
-            if real is not None:
-                want = bspec.get("size", len(bspec.get("names", bspec.get("params", ()))))
-                if want and int(want) != real.size:
-                    raise CurriculumError(f"block {bname!r}: curriculum says {want} parameters, "
-                                          f"its provider has {real.size}")
-            blk.append(real if real is not None else block_from_spec(bname, bspec))
+            real, bspec = (blocks or {}).get(bname), dict(bspec or {})
+            try:
+                if real is not None:
+                    want = bspec.get("size", len(bspec.get("names", bspec.get("params", ()))))
+                    if want and int(want) != real.size:
+                        raise CurriculumError(f"block {bname!r}: curriculum says {want} "
+                                              f"parameters, its provider has {real.size}")
+                blk.append(real if real is not None else block_from_spec(bname, bspec))
+            except CurriculumError:
+                raise
+            except (TypeError, ValueError) as e:  # a size or bound that is not a number
+                raise CurriculumError(f"block {bname!r}: {e}") from None
         try:
             registry = Registry(blk)
         except ParamError as e:
@@ -138,10 +167,25 @@ class Curriculum:
 
     @classmethod
     def from_yaml(cls, path, blocks=None, variant=None):
+        """Build from a curriculum file; every error is one ``CurriculumError`` naming it."""
         import yaml
 
-        with open(path) as f:
-            return cls.from_dict(yaml.safe_load(f), blocks, variant)
+        try:
+            with open(path, encoding="utf-8") as f:
+                d = yaml.safe_load(f)
+        except OSError as e:
+            raise CurriculumError(f"{path}: cannot read the curriculum: {e.strerror}") from None
+        except UnicodeDecodeError as e:
+            raise CurriculumError(f"{path}: not UTF-8 text (byte {e.start})") from None
+        except yaml.YAMLError as e:
+            mark = getattr(e, "problem_mark", None)
+            where = f"{path}:{mark.line + 1}:{mark.column + 1}" if mark else str(path)
+            problem = getattr(e, "problem", None) or str(e).splitlines()[0]
+            raise CurriculumError(f"{where}: not valid YAML ({problem})") from None
+        try:
+            return cls.from_dict(d, blocks, variant)
+        except CurriculumError as e:
+            raise CurriculumError(f"{path}: {e}") from None
 
     def fingerprint(self) -> str:
         """Hash of the layout and the layers, used to refuse mismatched checkpoints.

@@ -9,6 +9,7 @@ gets. Everything else in ``theta`` comes from the store of values learned so far
 from __future__ import annotations
 
 import dataclasses
+import numbers
 from typing import Any, Mapping
 
 PARADIGMS = ("SLL", "CLL", "CILB", "PCLL", "PLLR")
@@ -75,6 +76,9 @@ class Layer:
     @classmethod
     def from_dict(cls, d: Mapping[str, Any], defaults: Mapping[str, Any] | None = None):
         """Build from a config mapping; unknown fields raise (no silent typos)."""
+        if not isinstance(d, Mapping):
+            raise CurriculumError(f"a layer must be a mapping of fields (name, task, open, ...), "
+                                  f"got {type(d).__name__} {d!r}")
         d = dict(d)
         unknown = set(d) - _LAYER_FIELDS
         where = f"layer {d.get('name', '?')!r}"
@@ -96,24 +100,30 @@ class Layer:
                                       f"'layer'), got {sorted(s)}")
             seeds.append(Seed(str(s["from"]), str(s["to"]), s.get("layer")))
 
-        def _int(key):
-            v = d.get(key, defaults.get(key))
+        def _int(key, least=1, fallback=None):
+            v = d.get(key, defaults.get(key, fallback))
             if v is None:
                 raise CurriculumError(f"{where}: no {key!r} given and no curriculum default")
-            if int(v) != v or int(v) < 1:
-                raise CurriculumError(f"{where}: {key} must be a positive integer, got {v!r}")
+            if not is_integer(v) or v < least:
+                raise CurriculumError(f"{where}: {key} must be an integer >= {least}, got {v!r}")
             return int(v)
 
         tup = lambda k: tuple(str(x) for x in (d.get(k) or ()))
         return cls(
             name=str(d["name"]), task=str(d["task"]), open=tup("open"), reopen=tup("reopen"),
             seeds=tuple(seeds), uses=tup("uses"), after=tup("after"),
-            budget=Budget(_int("generations"), _int("population"),
-                          int(d.get("scenarios", defaults.get("scenarios", 1)))),
+            # a population ranks candidates against each other: every strategy needs two
+            budget=Budget(_int("generations"), _int("population", least=2),
+                          _int("scenarios", fallback=1)),
             optimizer=dict(d.get("optimizer") or {}), id=str(d.get("id", "")),
             description=str(d.get("description", "")),
             task_options=dict(d.get("task_options") or {}),
         )
+
+
+def is_integer(v) -> bool:
+    """An integer value (``3`` or ``3.0``), not a bool, a string or a fraction."""
+    return isinstance(v, numbers.Real) and not isinstance(v, bool) and float(v).is_integer()
 
 
 def classify(H: Mapping[str, set], learned: Mapping[str, set], deps: Mapping[str, set],
