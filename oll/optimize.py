@@ -26,6 +26,7 @@ covariance) and ``outside_bounds`` (fraction of candidates with a coordinate out
 from __future__ import annotations
 
 import dataclasses
+import numbers
 import time
 from collections.abc import Callable, Mapping
 from typing import Any
@@ -156,6 +157,11 @@ def _is_distribution_based(strategy) -> bool:
     return isinstance(strategy, DistributionBasedAlgorithm)
 
 
+def _is_number(v) -> bool:
+    """A real number (Python or numpy), not a bool or a string."""
+    return isinstance(v, numbers.Real) and not isinstance(v, bool)
+
+
 class LayerOptimizer:
     """Builds and runs the jitted generation loop for one ``Problem`` and task."""
 
@@ -166,17 +172,27 @@ class LayerOptimizer:
         if unknown:
             raise OptimizerError(f"unknown optimizer option(s) {sorted(unknown)}; "
                                  f"allowed: {sorted(_OPTIMIZER_KEYS)}")
+        # Refused here, not left to run: a population of one has no ranking (CMA-ES's weights
+        # become NaN) and a step size <= 0 or non-finite samples nothing; both ran to a NaN
+        # checkpoint before.
+        if not _is_number(population) or population != int(population) or population < 2:
+            raise OptimizerError(f"population must be an integer >= 2 (the strategies rank "
+                                 f"candidates against each other), got {population!r}")
+        std_init = cfg.get("std_init", 1.0)
+        if not _is_number(std_init) or not np.isfinite(std_init) or std_init <= 0:
+            raise OptimizerError(f"std_init must be a finite number > 0, got {std_init!r}")
+        bound_penalty = cfg.get("bound_penalty", 1.0)
+        if not _is_number(bound_penalty) or not np.isfinite(bound_penalty) or bound_penalty < 0:
+            raise OptimizerError(f"bound_penalty must be a finite number >= 0, got "
+                                 f"{bound_penalty!r}")
         self.problem = problem
         self.population = int(population)
         name = cfg.get("strategy", "CMA_ES")
         extra = {k: cfg[k] for k in ("std_min", "std_max") if k in cfg}
         self.strategy, self.es_params = make_strategy(
-            name, self.population, problem.dim, float(cfg.get("std_init", 1.0)), **extra)
+            name, self.population, problem.dim, float(std_init), **extra)
         self.strategy_name = name
-        self.bound_penalty = float(cfg.get("bound_penalty", 1.0))
-        if not np.isfinite(self.bound_penalty) or self.bound_penalty < 0:
-            raise OptimizerError(f"bound_penalty must be a finite number >= 0, got "
-                                 f"{cfg.get('bound_penalty')!r}")
+        self.bound_penalty = float(bound_penalty)
         self._evaluate = evaluate
         self._sharding = sharding if sharding is not None else population_sharding(
             cfg.get("devices", 1))
