@@ -16,6 +16,8 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 
+from envs.nao.geometry import quat_mul, sole_corners, yaw_quat
+
 # --- dimensions (facts section 5) ---
 FIELD_LENGTH = 30.0
 FIELD_WIDTH = 20.0
@@ -174,9 +176,9 @@ def ball_in_goal(ball_pos, side: int = 1):
 # beaming (placing robots and the ball)
 
 
-def _yaw_quat(theta, xp):
-    return xp.stack([xp.cos(theta / 2), xp.zeros_like(theta), xp.zeros_like(theta),
-                     xp.sin(theta / 2)], -1)
+def _yaw_quat(theta, xp=None):
+    """Kept for callers of the old name; the implementation is ``envs.nao.geometry.yaw_quat``."""
+    return yaw_quat(theta)
 
 
 def _set_poses(qpos, L, poses, joint_q, ball, z, xp):
@@ -184,7 +186,7 @@ def _set_poses(qpos, L, poses, joint_q, ball, z, xp):
     hinges at joint_q[r] (rad, JOINT order), and the ball at `ball` (x, y[, z])."""
     poses = xp.asarray(poses, dtype=float).reshape(L.n_robots, 3)
     z = xp.asarray(z, dtype=float).reshape(L.n_robots)
-    root = xp.concatenate([poses[:, :2], z[:, None], _yaw_quat(poses[:, 2], xp)], -1)
+    root = xp.concatenate([poses[:, :2], z[:, None], yaw_quat(poses[:, 2])], -1)
     ra = L.root_qadr[:, None] + np.arange(7)[None]
     if xp is np:
         qpos = np.array(qpos, dtype=float)
@@ -210,25 +212,9 @@ def _np_set(a, idx, v):
     return a
 
 
-def _sole_min_z(geom_xpos, geom_xmat, geom_size, L, xp):
+def _sole_min_z(geom_xpos, geom_xmat, geom_size, L):
     """(R,) lowest corner height of each robot's foot (and toe) boxes."""
-    ids = np.concatenate([L.foot_geoms, np.where(L.toe_geoms >= 0, L.toe_geoms,
-                                                  L.foot_geoms)], -1)  # (R, 4)
-    signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
-    pos = geom_xpos[ids]  # (R, 4, 3)
-    mat = geom_xmat[ids].reshape(ids.shape + (3, 3))
-    half = geom_size[ids]  # (R, 4, 3)
-    corners = pos[:, :, None, :] + xp.einsum("rgij,rgcj->rgci", mat,
-                                             half[:, :, None, :] * signs[None, None])
-    return corners[..., 2].min(axis=(1, 2))
-
-
-def _quat_mul(a, b, xp):
-    w1, x1, y1, z1 = a[..., 0], a[..., 1], a[..., 2], a[..., 3]
-    w2, x2, y2, z2 = b[..., 0], b[..., 1], b[..., 2], b[..., 3]
-    return xp.stack([w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2, w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
-                     w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2, w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2],
-                    -1)
+    return sole_corners(geom_xpos, geom_xmat, geom_size, L)[..., 2].min(axis=-1)
 
 
 def _level_quat(geom_xmat, L, xp):
@@ -246,7 +232,7 @@ def _level_quat(geom_xmat, L, xp):
 
 def _apply_level(qpos, L, qcorr, xp):
     qa = L.root_qadr[:, None] + 3 + np.arange(4)[None]
-    new = _quat_mul(qcorr, qpos[qa], xp)
+    new = quat_mul(qcorr, qpos[qa])
     if xp is np:
         qpos = np.array(qpos)
         qpos[qa] = new
@@ -276,7 +262,7 @@ def beam(m, d, poses, joint_q=None, ball=None, z=None, clearance=0.0005, level=T
         d.qpos[:] = _apply_level(d.qpos, L, _level_quat(d.geom_xmat, L, np), np)
     if z is None:
         mujoco.mj_kinematics(m, d)
-        low = _sole_min_z(d.geom_xpos, d.geom_xmat, m.geom_size, L, np)
+        low = _sole_min_z(d.geom_xpos, d.geom_xmat, m.geom_size, L)
         d.qpos[L.root_qadr + 2] += clearance - low
     mujoco.mj_forward(m, d)
 
@@ -298,6 +284,6 @@ def beam_mjx(m, d, poses, joint_q=None, ball=None, z=None, clearance=0.0005, lev
         d = d.replace(qpos=_apply_level(d.qpos, L, _level_quat(dk.geom_xmat, L, jnp), jnp))
     if z is None:
         dk = mjx.kinematics(m, d)
-        low = _sole_min_z(dk.geom_xpos, dk.geom_xmat, jnp.asarray(m.geom_size), L, jnp)
+        low = _sole_min_z(dk.geom_xpos, dk.geom_xmat, jnp.asarray(m.geom_size), L)
         d = d.replace(qpos=d.qpos.at[L.root_qadr + 2].add(clearance - low))
     return mjx.forward(m, d)

@@ -22,6 +22,7 @@ import mujoco
 import numpy as np
 from flax import struct
 
+from envs.nao.geometry import quat_to_mat, torso_axes, xp_of
 from envs.nao.layout import Layout
 
 GRAVITY = 9.81
@@ -44,15 +45,6 @@ class Obs:
     time: jax.Array
 
 
-def quat_to_mat(q, xp=jnp):
-    w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
-    r = xp.stack([
-        1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y),
-        2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
-        2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], axis=-1)
-    return r.reshape(q.shape[:-1] + (3, 3))
-
-
 def _torso_terms(qpos, qvel, L: Layout, prev_vel, dt_cycle, xp):
     ra = L.root_qadr[:, None] + np.arange(7)[None]
     rd = L.root_dadr[:, None] + np.arange(6)[None]
@@ -60,7 +52,7 @@ def _torso_terms(qpos, qvel, L: Layout, prev_vel, dt_cycle, xp):
     root_v = qvel[rd]  # (R, 6)
     pos, quat = root_q[:, :3], root_q[:, 3:]
     quat = quat / xp.linalg.norm(quat, axis=-1, keepdims=True)
-    R = quat_to_mat(quat, xp)  # (R, 3, 3) body -> world
+    R = quat_to_mat(quat)  # (R, 3, 3) body -> world
     vel = root_v[:, :3]
     gyro = root_v[:, 3:]  # free-joint angular velocity is in the body frame
     acc_world = (vel - prev_vel) / dt_cycle + xp.array([0.0, 0.0, GRAVITY])
@@ -155,23 +147,33 @@ def make_obs_c(m, d, L: Layout, prev_torso_vel, dt_cycle, time) -> Obs:
 
 
 # ---------------------------------------------------------------- fall detector
+# The one implementation of the release's fall rule: MJX rollouts, MuJoCo C replays, the
+# tasks' per-cycle records and envs.skills.fall all call these.
 
 
-def gravity_in_torso(torso_quat, xp=jnp):
-    """What a resting accelerometer would read: R^T (0, 0, g), torso frame."""
-    R = quat_to_mat(torso_quat, xp)
-    return GRAVITY * xp.swapaxes(R, -1, -2)[..., 2]
+def gravity_in_torso(torso_quat):
+    """What a resting accelerometer would read: R^T (0, 0, g) in the torso frame."""
+    xp = xp_of(torso_quat)
+    fwd, left, up = torso_axes(torso_quat)
+    return GRAVITY * xp.stack([fwd[..., 2], left[..., 2], up[..., 2]], -1)
 
 
-def fallen(obs: Obs, min_height: float = 0.2):
+def torso_fallen(torso_quat, torso_z=None, min_height: float = 0.2):
     """The release's accelerometer rule on the noiseless gravity direction, plus height.
 
     The release (server frame, smoothed accelerometer) calls a fall when lying on the back
     (|a| > 6.5 along the back axis), face down (> 7.5 along the front axis), or on a side
     (|a_side| > 6.5). In this frame: g_t = R^T (0,0,g); back: g_t.x > 6.5; front:
-    g_t.x < -7.5; side: |g_t.y| > 6.5; or the torso centre is below `min_height`.
-    Works with or without a robot axis; returns bool of the leading shape."""
-    xp = jnp if isinstance(obs.torso_quat, jax.Array) else np
-    g = gravity_in_torso(obs.torso_quat, xp)
-    return ((g[..., 0] > 6.5) | (g[..., 0] < -7.5) | (xp.abs(g[..., 1]) > 6.5)
-            | (obs.torso_pos[..., 2] < min_height))
+    g_t.x < -7.5; side: |g_t.y| > 6.5; or (when ``torso_z`` is given) the torso centre is
+    below ``min_height``. numpy or jax, any leading shape."""
+    xp = xp_of(torso_quat, torso_z)
+    g = gravity_in_torso(torso_quat)
+    out = (g[..., 0] > 6.5) | (g[..., 0] < -7.5) | (xp.abs(g[..., 1]) > 6.5)
+    if torso_z is not None:
+        out = out | (torso_z < min_height)
+    return out
+
+
+def fallen(obs: Obs, min_height: float = 0.2):
+    """:func:`torso_fallen` of an observation (with or without a robot axis)."""
+    return torso_fallen(obs.torso_quat, obs.torso_pos[..., 2], min_height)

@@ -28,6 +28,7 @@ import numpy as np
 from flax import struct
 
 from envs.nao import constants as C
+from envs.nao.geometry import xp_of
 from envs.nao.solver import uses_exact_linesearch
 
 KP_RELEASE = 0.15 * 180.0 / math.pi  # (rad/s) per rad of error
@@ -49,15 +50,11 @@ class ServoConfig:
 NaoConfig = ServoConfig
 
 
-def _xp(*arrays):
-    return jnp if any(isinstance(a, jax.Array) for a in arrays) else np
-
-
 def velocity_command(cfg: ServoConfig, target, q, e_prev, jnt_range, max_speed):
     """Target joint velocities (rad/s) from joint-angle targets (rad). Returns (vel, e).
 
     All arrays share the trailing hinge axis; works on numpy (MuJoCo C) or jax (MJX)."""
-    xp = _xp(target, q, e_prev)
+    xp = xp_of(target, q, e_prev)
     if cfg.clip_targets:
         target = xp.clip(target, jnt_range[..., 0], jnt_range[..., 1])
     e = target - q

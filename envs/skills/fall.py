@@ -7,12 +7,14 @@ z up. ``g_t = R^T (0, 0, g)`` is what a resting accelerometer reads in the torso
 +9.81 (the release's rule, in this frame: back g_t.x > 6.5, front g_t.x < -7.5, side
 |g_t.y| > 6.5).
 
-- :func:`fallen` : the release's orientation rule (plus a low-torso check);
+- :func:`fallen` : the release's orientation rule (plus a low-torso check), which is
+  ``envs.nao.obs.torso_fallen`` (one implementation for MJX, MuJoCo C and the tasks);
 - :func:`standing`: the getup tasks' "standing" (upright and high enough);
 - :func:`getup_choice`: 0 = face down -> GETUP_FRONT, 1 = face up -> GETUP_BACK; on a side
   the sign of forward_z still decides;
-- :func:`lying_state` / :func:`push_state`: start lying face down / up, or standing with a
-  push that makes the robot fall (MuJoCo C data; the same numbers work for MJX beaming).
+- :func:`place_lying` / :func:`push_velocity`: start lying face down / up, or the spin of a
+  push that makes a standing robot fall (MuJoCo C data; ``envs.skills.sim.start_pushed``
+  tips the robot over its sole edge).
 All functions take numpy or jax arrays and keep leading batch axes.
 """
 from __future__ import annotations
@@ -21,51 +23,14 @@ import math
 
 import numpy as np
 
-GRAVITY = 9.81
+# one implementation of each (envs.nao): re-exported here for the getup code's callers
+from envs.nao.geometry import quat_mul, torso_axes, xp_of, yaw_quat  # noqa: F401
+from envs.nao.obs import GRAVITY, gravity_in_torso  # noqa: F401
+from envs.nao.obs import torso_fallen as fallen  # noqa: F401
+
 GETUP_FRONT, GETUP_BACK = 0, 1
 STAND_UP_Z = 0.85  # torso z-axis . world z above this (about 32 deg of tilt) ...
 STAND_MIN_HEIGHT = 0.25  # ... and torso centre above this (m): standing
-
-
-def _xp(a):
-    try:
-        import jax
-
-        if isinstance(a, jax.Array) or "Tracer" in type(a).__name__:
-            import jax.numpy as jnp
-
-            return jnp
-    except ImportError:  # pragma: no cover
-        pass
-    return np
-
-
-def torso_axes(quat):
-    """(forward, left, up) unit axes of the torso in the world from a wxyz quaternion."""
-    xp = _xp(quat)
-    q = quat / xp.linalg.norm(quat, axis=-1, keepdims=True)
-    w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
-    fwd = xp.stack([1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y)], -1)
-    left = xp.stack([2 * (x * y - w * z), 1 - 2 * (x * x + z * z), 2 * (y * z + w * x)], -1)
-    up = xp.stack([2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y)], -1)
-    return fwd, left, up
-
-
-def gravity_in_torso(quat):
-    """Resting accelerometer reading R^T (0, 0, g) in the torso frame."""
-    xp = _xp(quat)
-    fwd, left, up = torso_axes(quat)
-    return GRAVITY * xp.stack([fwd[..., 2], left[..., 2], up[..., 2]], -1)
-
-
-def fallen(quat, torso_z=None, min_height: float = 0.2):
-    """The release's orientation rule: on the back, face down, or on a side (or low torso)."""
-    xp = _xp(quat)
-    g = gravity_in_torso(quat)
-    out = (g[..., 0] > 6.5) | (g[..., 0] < -7.5) | (xp.abs(g[..., 1]) > 6.5)
-    if torso_z is not None:
-        out = out | (torso_z < min_height)
-    return out
 
 
 def standing(quat, torso_z, min_up: float = STAND_UP_Z, min_height: float = STAND_MIN_HEIGHT):
@@ -77,7 +42,7 @@ def standing(quat, torso_z, min_up: float = STAND_UP_Z, min_height: float = STAN
 def getup_choice(quat):
     """0 (GETUP_FRONT) when lying face down, 1 (GETUP_BACK) when face up: the torso's
     forward axis pointing down means face down."""
-    xp = _xp(quat)
+    xp = xp_of(quat)
     fwd = torso_axes(quat)[0]
     return xp.where(fwd[..., 2] < 0.0, GETUP_FRONT, GETUP_BACK).astype(xp.int32)
 
@@ -87,20 +52,12 @@ def getup_choice(quat):
 # ----------------------------------------------------------------------------------------
 
 
-def quat_mul(a, b):
-    w1, x1, y1, z1 = a
-    w2, x2, y2, z2 = b
-    return np.array([w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2, w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
-                     w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2, w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2])
-
-
 def lying_quat(face_down: bool, yaw: float = 0.0):
     """Torso orientation lying flat: pitched +90 deg (face down) or -90 deg (on the back)
     about its left axis, after a heading `yaw` (rad)."""
     pitch = math.pi / 2 if face_down else -math.pi / 2
-    qy = np.array([math.cos(yaw / 2), 0, 0, math.sin(yaw / 2)])
     qp = np.array([math.cos(pitch / 2), 0, math.sin(pitch / 2), 0])
-    return quat_mul(qy, qp)
+    return quat_mul(yaw_quat(yaw), qp)
 
 
 def _lowest_collider_z(m, d, robot_geoms):

@@ -24,18 +24,13 @@ from typing import Optional
 
 import numpy as np
 
+from envs.nao import stand_pose  # noqa: F401  (the one stand pose; callers use sim.stand_pose)
+from envs.nao.geometry import sole_corners
+
 from . import fall as F
 from .compiler import CompiledSkill
 
 CYCLE = 0.02
-
-
-def stand_pose(body_type: int = 0) -> np.ndarray:
-    """The stand pose (rad) of the robot package, 22 or 24 entries."""
-    from envs.nao import constants as C
-
-    pose = C.stand_pose_deg(body_type)
-    return np.radians([pose[n] for n in C.joint_names(body_type)])
 
 
 @dataclass
@@ -177,17 +172,12 @@ def start_lying(world: World, face_down: bool, yaw: float = 0.0, settle: float =
 
 
 def _sole_corners(world: World) -> np.ndarray:
-    """World coordinates of the lower corners of the robot's foot (and toe) boxes."""
-    m, d = world.m, world.sim.d
-    L = world.sim.L
-    geoms = [g for g in np.concatenate([np.asarray(L.foot_geoms).reshape(-1),
-                                        np.asarray(L.toe_geoms).reshape(-1)]) if g >= 0]
-    signs = np.array([[a, b, c] for a in (-1, 1) for b in (-1, 1) for c in (-1, 1)], float)
-    out = []
-    for g in geoms:
-        box = d.geom_xpos[g] + (signs * m.geom_size[g]) @ d.geom_xmat[g].reshape(3, 3).T
-        out.append(box[np.argsort(box[:, 2])[:4]])  # the lower four corners
-    return np.concatenate(out)
+    """World coordinates of the lower four corners of each of the robot's sole boxes."""
+    d = world.sim.d
+    c = sole_corners(d.geom_xpos, d.geom_xmat, world.m.geom_size, world.sim.L)[0]
+    boxes = c.reshape(-1, 8, 3)
+    low = np.take_along_axis(boxes, np.argsort(boxes[..., 2], axis=-1)[..., :4, None], axis=1)
+    return low.reshape(-1, 3)
 
 
 def start_pushed(world: World, face_down: bool, speed: float = 2.5, max_time: float = 3.0):
