@@ -24,7 +24,7 @@ logging.getLogger("absl").setLevel(logging.WARNING)  # orbax logs every save at 
 
 # Identity entries added after checkpoints were first written: a checkpoint without one is
 # accepted (with a warning) instead of refused, so older runs can still be resumed.
-LATER_IDENTITY_KEYS = ("optimizer",)
+LATER_IDENTITY_KEYS = ("optimizer", "init")
 
 
 class CheckpointError(RuntimeError):

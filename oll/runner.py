@@ -10,6 +10,7 @@ that was never interrupted.
 from __future__ import annotations
 
 import dataclasses
+import hashlib
 import json
 import os
 import time
@@ -22,7 +23,8 @@ from oll import tasks as task_registry
 from oll.checkpoint import Checkpointer, CheckpointError
 from oll.curriculum import Curriculum, CurriculumError
 from oll.logging import MetricsLogger, plot_learning_curve
-from oll.optimize import LayerOptimizer, Problem
+from oll.optimize import LayerOptimizer, OptimizerError, Problem
+from oll.rundir import RunFolder
 
 
 @dataclasses.dataclass
@@ -55,52 +57,82 @@ def run_curriculum(curriculum: Curriculum, run_dir: str, seed: int = 0,
                    optimizer: dict | None = None,
                    on_layer_done: Callable[[str, dict], None] | None = None,
                    stop_after_generations: int | None = None,
-                   select: str = "mean") -> RunResult:
+                   select: str = "mean", files: dict | None = None) -> RunResult:
     """Train the curriculum's layers (all, or ``layers`` and nothing else) in order.
 
     ``optimizer`` gives defaults for every layer's optimiser config (a layer's own
     ``optimizer`` entries win). ``select`` picks what a finished layer stores: ``"mean"``
     (the search distribution's final mean; robust when fitness is noisy, as with sampled
     scenarios) or ``"best"`` (the best candidate seen, judged on its own scenarios only).
-    Both are exported (``params/<layer>.mean.txt``, ``params/<layer>.best.txt``). ``stop_after_generations`` ends the call early after that
-    many generations in total (checkpointed), to test resumption.
+    Both are exported (``params/<layer>.mean.txt``, ``params/<layer>.best.txt``).
+    ``stop_after_generations`` ends the call early after that many generations in total
+    (checkpointed), to test resumption. ``files`` ({relative path: text}, e.g. the resolved
+    config) are written into the run folder once it is locked and its identity checked.
+
+    The run folder is locked for the call (a second process on it fails at once) and nothing
+    in it is written before the run's identity has been checked against what it holds.
     """
     if select not in ("mean", "best"):
         raise ValueError(f"select must be 'mean' or 'best', got {select!r}")
+    if int(checkpoint_every) < 1:
+        raise ValueError(f"checkpoint_every must be an integer >= 1, got {checkpoint_every!r}")
     reg = curriculum.registry
-    order, identity = _run_identity(curriculum, seed, layers, optimizer)
-    ckpt = Checkpointer(os.path.join(run_dir, "checkpoints"), identity)
     theta = np.array(reg.defaults if init_theta is None else reg.check(init_theta), np.float64)
+    order, identity = _run_identity(curriculum, seed, layers, optimizer,
+                                    None if init_theta is None else theta)
+    with RunFolder(run_dir) as folder:
+        folder.check_identity(identity)
+        ckpt = Checkpointer(os.path.join(run_dir, "checkpoints"), identity)
+        try:
+            return _run_locked(curriculum, run_dir, folder, ckpt, order, identity, theta, seed,
+                               checkpoint_every, resume, progress, tensorboard, optimizer,
+                               on_layer_done, stop_after_generations, select, files or {})
+        finally:
+            ckpt.close()
+
+
+def _run_locked(curriculum, run_dir, folder, ckpt, order, identity, theta, seed,
+                checkpoint_every, resume, progress, tensorboard, optimizer, on_layer_done,
+                stop_after_generations, select, files):
+    reg = curriculum.registry
     completed, results, history, pending = [], {}, {}, None
     step = ckpt.latest_step()
     if step is not None:
         if not resume:
             raise CheckpointError(f"{run_dir} already holds checkpoints (latest {step}) and "
                                   "resume is off; use a new run directory")
-        meta = ckpt.read_meta(step)
+        meta = ckpt.read_meta(step)  # refuses a checkpoint of another run
         completed, results = list(meta["completed"]), dict(meta["results"])
         history = {k: list(v) for k, v in meta["history"].items()}
-        pending = (meta["layer"], step) if meta["layer"] not in completed else None
-        if pending is None:
-            store, _, _ = ckpt.restore(step, {"theta": theta})
-            theta = np.asarray(store["theta"], np.float64)
-    os.makedirs(run_dir, exist_ok=True)
+        pending = (meta["layer"], step, meta.get("search")) \
+            if meta["layer"] not in completed else None
+        # The store first: a layer resumed mid-way is built on the values learned before it.
+        store, _, _ = ckpt.restore(step, {"theta": theta})
+        theta = np.asarray(store["theta"], np.float64)
+    folder.record_identity(identity)
+    for rel, text in files.items():
+        folder.write_text(rel, text)
     _write_json(os.path.join(run_dir, "curriculum.json"), curriculum.describe())
     total = sum(curriculum.layers[n].budget.generations for n in order)
     log = MetricsLogger(run_dir, history, total, progress=progress, tensorboard=tensorboard)
     ran = 0
     try:
-        for li, name in enumerate(order):
+        for name in order:
             if name in completed:
                 continue
             layer = curriculum.layers[name]
             info = curriculum.info[name]
             task = task_registry.make(layer.task, curriculum, layer, **layer.task_options)
             opt, state = _layer_search(curriculum, name, theta, seed, optimizer, task.evaluate)
+            digest = search_digest(opt)
             history.setdefault(name, [])
             if pending is not None and pending[0] == name:
-                store, state, _ = ckpt.restore(pending[1], {"theta": theta}, state)
-                theta = np.asarray(store["theta"], np.float64)
+                if pending[2] is not None and pending[2] != digest:
+                    raise CheckpointError(
+                        f"checkpoint {pending[1]} in {run_dir}: layer {name!r} would resume on "
+                        "another search (its frozen base, start or seeds differ from the "
+                        "checkpointed ones); the checkpoint was left untouched")
+                _, state, _ = ckpt.restore(pending[1], {"theta": theta}, state)
                 history[name] = history[name][: int(state.generation)]
                 pending = None
             elif pending is not None:
@@ -108,8 +140,10 @@ def run_curriculum(curriculum: Curriculum, run_dir: str, seed: int = 0,
                                       f"run reaches only after {name!r}")
             t_layer = time.perf_counter()
 
-            def on_epoch(state, rows, name=name, opt=opt, info=info, layer=layer):
+            def on_epoch(state, rows, name=name, opt=opt, info=info, layer=layer,
+                         digest=digest):
                 nonlocal theta, ran
+                check_search_finite(name, state, opt)
                 history[name].extend(rows)
                 log.log(name, rows)
                 ran += len(rows)
@@ -121,25 +155,23 @@ def run_curriculum(curriculum: Curriculum, run_dir: str, seed: int = 0,
                     theta[info.H] = best if select == "best" else mean
                     completed.append(name)
                     results[name] = dict(_summary(name, state, history[name], opt),
-                                         selected=select)
+                                         selected=select,
+                                         layer_wall_time=time.perf_counter() - t_layer)
                     _export(run_dir, curriculum, name, theta, history[name], results[name],
                             {"best": best, "mean": mean})
                     if on_layer_done:
                         on_layer_done(name, results[name])
                 ckpt.save(sum(len(v) for v in history.values()), {"theta": theta}, state, {
                     "completed": completed, "results": results, "history": history,
-                    "layer": name})
-                if stop_after_generations is not None and ran >= stop_after_generations \
-                        and not done:
+                    "layer": name, "search": digest})
+                if stop_after_generations is not None and ran >= stop_after_generations:
                     raise _Stop()
 
             opt.run(state, layer.budget.generations, every=checkpoint_every, callback=on_epoch)
-            results[name]["layer_wall_time"] = time.perf_counter() - t_layer
     except _Stop:
         pass
     finally:
         log.close()
-        ckpt.close()
     if len(completed) == len(order):
         reg.write_param_file(os.path.join(run_dir, "params", "all.txt"), theta,
                              header=f"{curriculum.name}: all parameters after {len(order)} layers")
@@ -147,16 +179,42 @@ def run_curriculum(curriculum: Curriculum, run_dir: str, seed: int = 0,
     return RunResult(theta, completed, results, history, run_dir)
 
 
+def search_digest(opt: LayerOptimizer) -> str:
+    """A fingerprint of what a layer's search starts from: its open coordinates, the full
+    frozen base (values learned before it, seeds applied), strategy and population. Stored in
+    every checkpoint, so a resumed layer is shown to continue the same search."""
+    p = opt.problem
+    h = hashlib.sha256()
+    h.update(np.asarray(p.open_idx, np.int64).tobytes())
+    h.update(np.asarray(p.base, np.float64).tobytes())
+    h.update(f"{opt.strategy_name}/{opt.population}".encode())
+    return h.hexdigest()[:32]
+
+
+def check_search_finite(name: str, state, opt: LayerOptimizer):
+    """Stop a layer whose search distribution (mean, step size, covariance) went non-finite,
+    before it is checkpointed: such a state can only produce NaN candidates from then on."""
+    es = state.es_state
+    bad = [f for f in ("mean", "std", "C") if getattr(es, f, None) is not None
+           and not bool(np.all(np.isfinite(np.asarray(getattr(es, f)))))]
+    if bad:
+        raise OptimizerError(
+            f"layer {name!r}: the search's {'/'.join(bad)} became non-finite by generation "
+            f"{int(state.generation)} ({opt.strategy_name}); nothing was checkpointed after "
+            "the last finite state. Lower optimizer.std_init or check the task's fitness.")
+
+
 class _Stop(Exception):
     pass
 
 
-def _run_identity(curriculum, seed, layers, optimizer=None):
+def _run_identity(curriculum, seed, layers, optimizer=None, init_theta=None):
     """The layers a run trains, in order, and the identity its checkpoints must carry.
 
     The optimiser settings are part of it (they change the search), except ``devices``:
     the result does not depend on how many devices evaluate it; so are the task packages'
-    registered defaults (``oll.tasks.register_defaults``: the physics options)."""
+    registered defaults (``oll.tasks.register_defaults``: the physics options) and the
+    initial parameters (``init``: a digest of ``init_theta``, or None for the defaults)."""
     order = list(curriculum.order)
     if layers:
         unknown = [n for n in layers if n not in curriculum.layers]
@@ -167,7 +225,9 @@ def _run_identity(curriculum, seed, layers, optimizer=None):
                 "layers": order, "registry_size": curriculum.registry.size,
                 "optimizer": {k: v for k, v in sorted((optimizer or {}).items())
                               if k != "devices"},
-                "defaults": task_registry.result_defaults()}
+                "defaults": task_registry.result_defaults(),
+                "init": None if init_theta is None else hashlib.sha256(
+                    np.asarray(init_theta, np.float64).tobytes()).hexdigest()[:32]}
     return order, identity
 
 
