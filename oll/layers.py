@@ -92,7 +92,12 @@ class Layer:
             raise CurriculumError(f"{where}: opens no parameters (give 'open' and/or 'reopen')")
         defaults = dict(defaults or {})
         seeds = []
+        if not isinstance(d.get("seeds") or [], (list, tuple)):
+            raise CurriculumError(f"{where}: seeds must be a list of {{from, to}}, got "
+                                  f"{d['seeds']!r}")
         for s in d.get("seeds") or ():
+            if not isinstance(s, Mapping):
+                raise CurriculumError(f"{where}: a seed needs 'from' and 'to', got {s!r}")
             s = dict(s)
             extra = set(s) - {"from", "to", "layer"}
             if extra or "from" not in s or "to" not in s:
@@ -108,7 +113,15 @@ class Layer:
                 raise CurriculumError(f"{where}: {key} must be an integer >= {least}, got {v!r}")
             return int(v)
 
-        tup = lambda k: tuple(str(x) for x in (d.get(k) or ()))
+        def tup(key):  # a list of names (a bare string would be split into letters)
+            v = d.get(key) or ()
+            if not isinstance(v, (list, tuple)):
+                raise CurriculumError(f"{where}: {key} must be a list of names, got {v!r}")
+            return tuple(str(x) for x in v)
+
+        for key in ("optimizer", "task_options"):
+            if not isinstance(d.get(key) or {}, Mapping):
+                raise CurriculumError(f"{where}: {key} must be a mapping, got {d[key]!r}")
         return cls(
             name=str(d["name"]), task=str(d["task"]), open=tup("open"), reopen=tup("reopen"),
             seeds=tuple(seeds), uses=tup("uses"), after=tup("after"),
