@@ -175,3 +175,94 @@ def test_resume_under_other_physics_defaults_is_refused(tmp_path, monkeypatch):
     with pytest.raises(CheckpointError, match="records no 'defaults'"):
         run(cur, tmp_path / "old")
     assert run(cur, tmp_path).completed == ["Sub_A", "Sub_B", "Joint"]
+
+
+def _snapshot(d):
+    out = {}
+    for root, _, files in os.walk(d):
+        for f in files:
+            p = os.path.join(root, f)
+            with open(p, "rb") as fh:
+                out[os.path.relpath(p, d)] = fh.read()
+    return out
+
+
+def test_a_locked_run_folder_is_refused_at_once(tmp_path):
+    """A second process on a run folder stops before writing anything (here: the folder is
+    held by another open lock, as a running train.py holds it)."""
+    from oll.rundir import RunFolder, RunLockedError
+
+    cur = small_curriculum()
+    run(cur, tmp_path, stop_after_generations=4)
+    before = _snapshot(tmp_path)
+    with RunFolder(str(tmp_path)):
+        t0 = time.perf_counter()
+        with pytest.raises(RunLockedError, match="in use by another training process"):
+            run(cur, tmp_path)
+        assert time.perf_counter() - t0 < 5
+    assert _snapshot(tmp_path) == before
+    assert run(cur, tmp_path).completed == ["Sub_A", "Sub_B", "Joint"]  # lock released
+
+
+def test_train_script_on_a_busy_run_folder_exits_at_once(tmp_path):
+    holder = subprocess.Popen([sys.executable, "-c", (
+        "import fcntl, os, sys, time; fd = os.open(sys.argv[1], os.O_RDONLY); "
+        "fcntl.flock(fd, fcntl.LOCK_EX); print('held', flush=True); time.sleep(120)"),
+        str(tmp_path)], stdout=subprocess.PIPE, text=True)
+    try:
+        assert holder.stdout.readline().strip() == "held"
+        p = _train(tmp_path, "budget.generations=2")
+        out, _ = p.communicate(timeout=120)
+        assert p.returncode != 0 and "in use by another training process" in out, out
+        assert os.listdir(tmp_path) == []  # nothing written
+    finally:
+        holder.kill()
+
+
+def test_a_run_refused_as_foreign_writes_nothing(tmp_path):
+    """run.json carries the identity before the first checkpoint exists: a run killed before
+    it is still recognised, and another configuration is refused without a write."""
+    cur = small_curriculum()
+    run(cur, tmp_path, stop_after_generations=4)
+    import shutil
+
+    shutil.rmtree(tmp_path / "checkpoints")  # as if killed before its first checkpoint
+    before = _snapshot(tmp_path)
+    with pytest.raises(CheckpointError, match="belongs to another run: seed"):
+        run_curriculum(cur, str(tmp_path), seed=4, progress=False, tensorboard=False,
+                       files={"config_resolved.yaml": "other: config\n"})
+    assert _snapshot(tmp_path) == before
+    os.remove(tmp_path / "run.json")  # a run's files without anything saying whose
+    with pytest.raises(CheckpointError, match="no run.json or checkpoint"):
+        run(cur, tmp_path)
+    before = _snapshot(tmp_path)
+    assert _snapshot(tmp_path) == before
+
+
+def test_files_are_written_after_the_identity_check(tmp_path):
+    cur = small_curriculum()
+    run(cur, tmp_path, stop_after_generations=4, files={"config_resolved.yaml": "a: 1\n"})
+    assert (tmp_path / "config_resolved.yaml").read_text() == "a: 1\n"
+    with pytest.raises(CheckpointError, match="outside the run folder"):
+        run(cur, tmp_path, files={"../escape.txt": "x"})
+    assert not (tmp_path.parent / "escape.txt").exists()
+
+
+def test_a_diverged_search_stops_before_its_checkpoint(tmp_path):
+    """A step size that overflows float32 makes CMA-ES's mean and covariance non-finite:
+    the layer stops with an error naming it, and no checkpoint holds the broken state."""
+    from oll.optimize import OptimizerError
+
+    with pytest.raises(OptimizerError, match="'Sub_A'.*non-finite"):
+        run(small_curriculum(), tmp_path, optimizer={"std_init": 3e38})
+    assert not [n for n in os.listdir(tmp_path / "checkpoints") if n.isdigit()]
+
+
+def test_resume_with_other_initial_parameters_is_refused(tmp_path):
+    cur = small_curriculum()
+    init = cur.registry.defaults.copy()
+    init[0] += 0.5
+    run(cur, tmp_path, stop_after_generations=4, init_theta=init)
+    with pytest.raises(CheckpointError, match="belongs to another run: init"):
+        run(cur, tmp_path)
+    assert run(cur, tmp_path, init_theta=init).completed == ["Sub_A", "Sub_B", "Joint"]
