@@ -19,28 +19,81 @@ from omegaconf import DictConfig, OmegaConf  # noqa: E402
 CONFIG_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "configs")
 
 
-def curriculum_from_cfg(cfg: DictConfig):
-    """The Curriculum a config describes, with budget overrides applied."""
-    from oll.curriculum import Curriculum
+def _group_file(group: str) -> str:
+    """The file hydra composed config group ``group`` from (config dir or search path), for
+    error messages; ``group=<choice>`` where hydra's runtime is not at hand."""
+    try:
+        from hydra.core.hydra_config import HydraConfig
 
+        if HydraConfig.initialized():
+            rt = HydraConfig.get().runtime
+            choice = rt.choices.get(group)
+            for src in rt.config_sources:
+                path = os.path.join(str(src.path), group, f"{choice}.yaml")
+                if src.schema == "file" and os.path.isfile(path):
+                    rel = os.path.relpath(path)
+                    return path if rel.startswith("..") else rel
+            return f"{group}={choice}"
+    except Exception:  # only for a message: never hide the error being reported
+        pass
+    return group
+
+
+def curriculum_from_cfg(cfg: DictConfig):
+    """The Curriculum a config describes, with budget overrides and task options applied;
+    a malformed curriculum raises one CurriculumError naming its file."""
+    from oll.curriculum import Curriculum, CurriculumError
     from oll.tasks import provided_blocks
 
-    spec = OmegaConf.to_container(cfg.curriculum, resolve=True)
+    node = cfg.get("curriculum")
+    spec = OmegaConf.to_container(node, resolve=True) if OmegaConf.is_config(node) else node
     extra = OmegaConf.to_container(cfg.task_options, resolve=True)
-    for layer in spec["layers"]:
-        layer["task_options"] = {**extra, **(layer.get("task_options") or {})}
-    for key, value in OmegaConf.to_container(cfg.budget, resolve=True).items():
-        if value is None:
-            continue
-        spec.setdefault("layer_defaults", {})[key] = value
-        for layer in spec["layers"]:
-            layer[key] = value
-    body_type = extra.get("body_type", 0)
-    blocks = provided_blocks(list(spec.get("blocks") or {}), body_type=body_type)
-    return Curriculum.from_dict(spec, blocks=blocks, variant=cfg.variant)
+    try:
+        blocks = None
+        if isinstance(spec, dict) and isinstance(spec.get("layers"), list):
+            layers = [x for x in spec["layers"] if isinstance(x, dict)]
+            for layer in layers:
+                own = layer.get("task_options") or {}
+                layer["task_options"] = {**extra, **own} if isinstance(own, dict) else own
+            for key, value in OmegaConf.to_container(cfg.budget, resolve=True).items():
+                if value is None:
+                    continue
+                if isinstance(spec.setdefault("layer_defaults", {}), dict):
+                    spec["layer_defaults"][key] = value
+                for layer in layers:
+                    layer[key] = value
+            if isinstance(spec.get("blocks"), dict):
+                blocks = provided_blocks(list(spec["blocks"]),
+                                         body_type=extra.get("body_type", 0))
+        return Curriculum.from_dict(spec, blocks=blocks, variant=cfg.variant)
+    except CurriculumError as e:
+        raise CurriculumError(f"{_group_file('curriculum')}: {e}") from None
+
+
+def check(cfg: DictConfig):
+    """Every config key known and every value in range (oll.config), before anything is
+    compiled or written; ConfigError otherwise."""
+    from oll.config import check_config, train_schema
+
+    check_config(OmegaConf.to_container(cfg, resolve=True), train_schema(CONFIG_DIR))
 
 
 def train(cfg: DictConfig):
+    """Validate the whole config (keys, values, curriculum, layers, parameter files,
+    devices), then run; every input error leaves as ``SystemExit("error: ...")`` before the
+    run folder is touched. The resolved config is written by ``run_curriculum`` (``files``),
+    only once it holds the run folder's lock and has checked the run's identity."""
+    from oll.config import ConfigError, check_layers
+    from oll.curriculum import CurriculumError
+    from oll.params import ParamError
+
+    try:
+        check(cfg)
+        cur = curriculum_from_cfg(cfg)
+        check_layers(cfg.layers, list(cur.order))
+        init = cur.registry.read_param_files(list(cfg.init_params)) if cfg.init_params else None
+    except (ConfigError, CurriculumError, ParamError) as e:
+        raise SystemExit(f"error: {e}")
     import jax
 
     if cfg.distributed.enabled:
@@ -49,30 +102,21 @@ def train(cfg: DictConfig):
         jax.distributed.initialize(**kw)
     jax.config.update("jax_compilation_cache_dir", os.environ.get(
         "JAX_COMPILATION_CACHE_DIR", os.path.expanduser("~/.cache/oll/jax")))
-    from oll.curriculum import CurriculumError
-    from oll.params import ParamError
-    from oll.runner import run_curriculum
-
-    try:
-        cur = curriculum_from_cfg(cfg)
-        init = cur.registry.read_param_files(list(cfg.init_params)) if cfg.init_params else None
-    except (CurriculumError, ParamError) as e:
-        raise SystemExit(f"error: {e}")
-    run_dir = cfg.run_dir
-    os.makedirs(run_dir, exist_ok=True)
-    with open(os.path.join(run_dir, "config_resolved.yaml"), "w") as f:
-        f.write(OmegaConf.to_yaml(cfg, resolve=True))
     from oll.checkpoint import CheckpointError
-    from oll.optimize import OptimizerError
+    from oll.optimize import OptimizerError, population_sharding
+    from oll.runner import run_curriculum
     from oll.tasks import TaskError
 
+    run_dir = cfg.run_dir
     optimizer = dict(OmegaConf.to_container(cfg.optimizer, resolve=True), devices=cfg.devices)
     try:
+        population_sharding(cfg.devices)  # as many devices as asked for are visible
         result = run_curriculum(
             cur, run_dir, seed=cfg.seed, checkpoint_every=cfg.checkpoint_every,
             layers=list(cfg.layers) if cfg.layers else None, init_theta=init,
             resume=cfg.resume, progress=cfg.progress, tensorboard=cfg.tensorboard,
-            optimizer=optimizer, select=cfg.select)
+            optimizer=optimizer, select=cfg.select,
+            files={"config_resolved.yaml": OmegaConf.to_yaml(cfg, resolve=True)})
     except (CurriculumError, ParamError, TaskError, CheckpointError, OptimizerError) as e:
         raise SystemExit(f"error: {e}")
     print(f"run directory: {run_dir}")

@@ -1,0 +1,231 @@
+"""Checks of a training config (``scripts/train.py``'s, or a notebook's) before anything runs.
+
+``check_config(cfg, schema)`` takes the composed config as a plain mapping and raises one
+``ConfigError`` for the first problem, naming the key and what is allowed:
+
+- keys that no config file declares (``+foo=1``: hydra's struct mode lets a ``+`` override
+  add any key, which would otherwise be ignored silently). The schema comes from the config
+  directory itself (``config_schema``): ``config.yaml`` and every option of its groups;
+- values outside their range (``budget.scenarios=0`` ran on NaN fitness and exited 0,
+  ``checkpoint_every=0`` crashed deep in JAX, ``optimizer.std_init=-1`` or
+  ``budget.population=1`` ran to a NaN checkpoint).
+
+Nothing here touches the run folder or JAX, so a bad config fails before any compile.
+"""
+from __future__ import annotations
+
+import difflib
+import math
+import numbers
+import os
+from collections.abc import Mapping
+
+
+
+class ConfigError(ValueError):
+    """A training config key or value that is not allowed (one line naming the key)."""
+
+
+# -- schema ----------------------------------------------------------------------------------
+def _shape(value):
+    """The schema of one config value: nested keys of a non-empty mapping, else None (free)."""
+    if isinstance(value, Mapping) and value:
+        return {k: _shape(v) for k, v in value.items()}
+    return None
+
+
+def _merge(into: dict, other: dict):
+    for k, v in other.items():
+        if isinstance(into.get(k), dict) and isinstance(v, dict):
+            _merge(into[k], v)
+        elif k not in into or into[k] is None and v is not None:
+            into[k] = v
+
+
+def _read_yaml(path):
+    import yaml
+
+    with open(path, encoding="utf-8") as f:
+        text = f.read()
+    return text, yaml.safe_load(text) or {}
+
+
+def config_schema(config_dir: str, extra: Mapping | None = None) -> dict:
+    """Known keys of the configs under ``config_dir``: ``{key: sub-schema or None}``.
+
+    ``config.yaml``'s keys, with its non-empty mappings (``budget``, ``distributed``) checked
+    one level down and its empty ones (``task_options: {}``) free; each group of its
+    ``defaults`` adds the union of its options' top-level keys under the group's name (an
+    option packaged ``_global_``, like the presets, adds its keys at the top). ``extra``
+    merges further keys in (those a library accepts that no file spells out)."""
+    _, top = _read_yaml(os.path.join(config_dir, "config.yaml"))
+    top = dict(top)
+    defaults = top.pop("defaults", None) or []
+    schema = {k: _shape(v) for k, v in top.items()}
+    schema["hydra"] = None  # hydra's own section, when the caller kept it
+    for entry in defaults:
+        if not isinstance(entry, Mapping):
+            continue  # _self_
+        for group in entry:
+            group = str(group).split("@")[0].lstrip("+~")
+            folder = os.path.join(config_dir, group)
+            keys, local = {}, False
+            for name in sorted(os.listdir(folder)) if os.path.isdir(folder) else ():
+                if not name.endswith((".yaml", ".yml")):
+                    continue
+                text, body = _read_yaml(os.path.join(folder, name))
+                if not isinstance(body, Mapping):
+                    continue
+                if "@package _global_" in text.split("\n", 1)[0]:
+                    _merge(schema, {k: _shape(v) for k, v in body.items()})
+                else:
+                    local = True
+                    _merge(keys, {k: None for k in body})
+            if local:
+                _merge(schema, {group: keys or None})
+    _merge(schema, _schema_of(extra or {}))
+    return schema
+
+
+def _schema_of(m):
+    return {k: _schema_of(v) if isinstance(v, Mapping) else None for k, v in m.items()}
+
+
+def train_schema(config_dir: str) -> dict:
+    """``config_schema`` of the training configs, with every optimiser option
+    ``LayerOptimizer`` accepts (``std_min``, ``std_max``) even where no file sets it;
+    ``devices`` and ``checkpoint_every`` are top-level keys of the config."""
+    from oll.optimize import _OPTIMIZER_KEYS
+
+    options = {k: None for k in _OPTIMIZER_KEYS - {"devices", "checkpoint_every"}}
+    return config_schema(config_dir, extra={"optimizer": options})
+
+
+def unknown_keys(cfg: Mapping, schema: Mapping, prefix: str = "") -> list[str]:
+    """Dotted keys of ``cfg`` that ``schema`` does not know, in config order."""
+    out = []
+    for k, v in cfg.items():
+        if k not in schema:
+            out.append(f"{prefix}{k}")
+        elif isinstance(schema[k], Mapping) and isinstance(v, Mapping):
+            out += unknown_keys(v, schema[k], f"{prefix}{k}.")
+    return out
+
+
+def check_keys(cfg: Mapping, schema: Mapping):
+    """Raise ``ConfigError`` naming the keys no config file declares (closest known ones)."""
+    bad = unknown_keys(cfg, schema)
+    if not bad:
+        return
+    known = _dotted(schema)
+    hints = [f"{k} (closest: {', '.join(c)})" if c else k
+             for k in bad for c in [difflib.get_close_matches(k, known, n=2)]]
+    raise ConfigError(f"unknown config key(s) {', '.join(hints)}: no config file declares "
+                      "them ('+key=value' overrides cannot add keys)")
+
+
+def _dotted(schema: Mapping, prefix: str = "") -> list[str]:
+    out = []
+    for k, v in schema.items():
+        out.append(prefix + k)
+        if isinstance(v, Mapping):
+            out += _dotted(v, f"{prefix}{k}.")
+    return out
+
+
+# -- values ----------------------------------------------------------------------------------
+def _get(cfg: Mapping, key: str):
+    node = cfg
+    for part in key.split("."):
+        if not isinstance(node, Mapping) or part not in node:
+            return _MISSING
+        node = node[part]
+    return node
+
+
+_MISSING = object()
+
+
+def is_integer(v) -> bool:
+    """A config integer: ``3``, not ``3.0``, ``True`` or ``"3"`` (the runner uses it as is)."""
+    return isinstance(v, numbers.Integral) and not isinstance(v, bool)
+
+
+def _int_at_least(n, null_ok=False):
+    def ok(v):
+        return (null_ok and v is None) or (is_integer(v) and v >= n)
+    return ok, f"an integer >= {n}" + (" (or null: the curriculum's own)" if null_ok else "")
+
+
+def _real(v) -> bool:
+    return isinstance(v, numbers.Real) and not isinstance(v, bool) and math.isfinite(v)
+
+
+def _is_bool(v) -> bool:
+    return isinstance(v, bool)
+
+
+def _names(v) -> bool:
+    return isinstance(v, (list, tuple)) and all(isinstance(x, str) for x in v)
+
+
+# key -> (test, what is allowed). The population needs 2: every strategy ranks candidates
+# against each other (CMA-ES's recombination weights are NaN with one). Seeds: JAX keys keep
+# 32 bits (2**32 is seed 0 again, negative seeds alias large ones).
+VALUE_CHECKS = {
+    "seed": (lambda v: is_integer(v) and 0 <= v < 2 ** 32, "an integer in [0, 2**32)"),
+    "checkpoint_every": _int_at_least(1),
+    "select": (lambda v: v in ("mean", "best"), "'mean' or 'best'"),
+    "devices": (lambda v: v == "all" or (is_integer(v) and v >= 1), "an integer >= 1 or 'all'"),
+    "budget.generations": _int_at_least(1, null_ok=True),
+    "budget.population": _int_at_least(2, null_ok=True),
+    "budget.scenarios": _int_at_least(1, null_ok=True),
+    "optimizer.strategy": (lambda v: isinstance(v, str) and v != "", "an evosax strategy name"),
+    "optimizer.std_init": (lambda v: _real(v) and v > 0, "a finite number > 0"),
+    "optimizer.bound_penalty": (lambda v: _real(v) and v >= 0, "a finite number >= 0"),
+    "resume": (_is_bool, "true or false"),
+    "progress": (_is_bool, "true or false"),
+    "tensorboard": (_is_bool, "true or false"),
+    "distributed.enabled": (_is_bool, "true or false"),
+    "variant": (lambda v: v is None or isinstance(v, str), "null or a variant's name"),
+    "layers": (lambda v: v is None or (_names(v) and len(v) > 0),
+               "null (all) or a non-empty list of layer names"),
+    "init_params": (_names, "a list of parameter file paths"),
+    "task_options": (lambda v: isinstance(v, Mapping), "a mapping of task options"),
+}
+
+
+def check_values(cfg: Mapping):
+    """Raise ``ConfigError`` for the first value of ``VALUE_CHECKS`` out of its range."""
+    for key, (ok, allowed) in VALUE_CHECKS.items():
+        v = _get(cfg, key)
+        if v is not _MISSING and not ok(v):
+            raise ConfigError(f"{key} must be {allowed}, got {v!r}")
+    strategy = _get(cfg, "optimizer.strategy")
+    if isinstance(strategy, str):
+        from evosax.algorithms import algorithms
+
+        if strategy not in algorithms:
+            close = difflib.get_close_matches(strategy, list(algorithms), n=3)
+            raise ConfigError(f"optimizer.strategy {strategy!r} is no evosax strategy"
+                              + (f"; closest: {', '.join(close)}" if close else
+                                 f"; known: {', '.join(sorted(algorithms))}"))
+
+
+def check_config(cfg: Mapping, schema: Mapping | None = None):
+    """Every key known to ``schema`` (when given) and every value in range; else one
+    ``ConfigError`` naming the key. ``cfg`` is the composed config as plain containers
+    (``OmegaConf.to_container(cfg, resolve=True)``)."""
+    if schema is not None:
+        check_keys(cfg, schema)
+    check_values(cfg)
+
+
+def check_layers(layers, known) -> None:
+    """``layers`` (a config's ``layers:``) names only layers in ``known`` (closest named)."""
+    for name in layers or ():
+        if name not in known:
+            close = difflib.get_close_matches(name, list(known), n=3)
+            raise ConfigError(f"layers: unknown layer {name!r}"
+                              + (f"; closest: {', '.join(close)}" if close else "")
+                              + f"; layers: {', '.join(known)}")
