@@ -4,7 +4,9 @@
     python scripts/evaluate.py getup_front --body-type 0 --json
 
 The first argument picks the behaviour; the rest is that behaviour's own command line
-(`walk` is handled by `envs.walk_cli`, skills by `envs.skills.cli`).
+(`walk` is handled by `envs.walk_cli`, skills by `envs.skills.cli`). Files given with
+`--params` are read first (``oll.params.read_param_lines``); a bad one, or a name the
+behaviour does not have, ends the run with a one-line error and exit status 2.
 """
 import importlib
 import os
@@ -13,15 +15,43 @@ import sys
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 
 
+def param_files(rest) -> list:
+    """The files a behaviour's command line gives with ``--params`` (also ``--params=F`` and
+    argparse's abbreviations such as ``--par F``)."""
+    import argparse
+
+    p = argparse.ArgumentParser(add_help=False)
+    p.add_argument("--params", action="append", default=[])
+    return p.parse_known_args(rest)[0].params
+
+
+def check_param_files(paths):
+    """Read every ``--params`` file with the project's one reader before anything runs: a
+    missing, binary or non-UTF-8 file, a name given twice or a non-finite value is an error
+    naming file:line:col (a missing file used to be skipped silently)."""
+    from oll.params import read_param_lines
+
+    for path in paths:
+        read_param_lines(path)
+
+
 def main(argv=None):
     argv = list(sys.argv[1:] if argv is None else argv)
     if not argv or argv[0] in ("-h", "--help"):
         print(__doc__)
         return 0
     what, rest = argv[0], argv[1:]
-    if what == "walk":
-        return importlib.import_module("envs.walk_cli").main(rest)
-    return importlib.import_module("envs.skills.cli").main(what, rest)
+    from envs.skills.language import SkillSyntaxError
+    from oll.params import ParamError
+
+    try:
+        check_param_files(param_files(rest))
+        if what == "walk":
+            return importlib.import_module("envs.walk_cli").main(rest)
+        return importlib.import_module("envs.skills.cli").main(what, rest)
+    except (ParamError, SkillSyntaxError) as e:  # bad --params or skill files: one line
+        print(f"error: {e}", file=sys.stderr)
+        return 2
 
 
 if __name__ == "__main__":
