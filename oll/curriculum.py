@@ -61,13 +61,16 @@ def block_from_spec(name: str, spec: Mapping[str, Any]) -> ParamBlock:
 
 
 def _check_shape(d):
-    """The sections of a curriculum mapping have the right kinds (else one line naming the
-    section): an empty file, a list, or ``layers:`` given as a mapping stop here."""
+    """Known top-level keys whose sections have the right kinds (else one line naming the
+    section): an empty file, a list, a typo'd key or ``layers:`` as a mapping stop here."""
     if d is None:
         raise CurriculumError("empty curriculum: expected a mapping with 'blocks' and 'layers'")
     if not isinstance(d, Mapping):
         raise CurriculumError(f"a curriculum is a mapping (name, blocks, layers, ...), got a "
                               f"{type(d).__name__}")
+    unknown = set(d) - {"name", "layer_defaults", "blocks", "layers", "description", "variants"}
+    if unknown:
+        raise CurriculumError(f"curriculum: unknown top-level key(s) {sorted(unknown)}")
     layers = d.get("layers")
     if not layers:
         raise CurriculumError("curriculum has no layers")
@@ -125,9 +128,6 @@ class Curriculum:
         """
         _check_shape(d)
         d = dict(d)
-        unknown = set(d) - {"name", "layer_defaults", "blocks", "layers", "description", "variants"}
-        if unknown:
-            raise CurriculumError(f"curriculum: unknown top-level key(s) {sorted(unknown)}")
         if variant is not None:
             variants = d.get("variants") or {}
             if variant not in variants:

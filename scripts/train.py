@@ -93,7 +93,7 @@ def train(cfg: DictConfig):
         check_layers(cfg.layers, list(cur.order))
         init = cur.registry.read_param_files(list(cfg.init_params)) if cfg.init_params else None
     except (ConfigError, CurriculumError, ParamError) as e:
-        raise SystemExit(f"error: {e}")
+        raise SystemExit(f"error: {e}") from e
     import jax
 
     if cfg.distributed.enabled:
@@ -118,7 +118,7 @@ def train(cfg: DictConfig):
             optimizer=optimizer, select=cfg.select,
             files={"config_resolved.yaml": OmegaConf.to_yaml(cfg, resolve=True)})
     except (CurriculumError, ParamError, TaskError, CheckpointError, OptimizerError) as e:
-        raise SystemExit(f"error: {e}")
+        raise SystemExit(f"error: {e}") from e
     print(f"run directory: {run_dir}")
     for name, r in result.results.items():
         print(f"  {name:<26} best {r['best_fitness']:>10.4g}  (start mean "
