@@ -167,6 +167,18 @@ def test_train_refuses_bad_config(train_script, tmp_path, overrides, cls, fragme
     assert snapshot(tmp_path) == before
 
 
+@pytest.mark.parametrize("overrides", [
+    [],
+    ["preset=quick", "optimizer=snes", "devices=all", "seed=4294967295", "select=best"],
+    ["curriculum=oll2014", "optimizer=sep_cma_es", "layers=[GetUp_Front_Primitive]"],
+    ["+optimizer.std_min=0.01", "+task_options.body_type=2", "variant=sll", "budget.scenarios=3",
+     "budget.population=2", "checkpoint_every=1", "init_params=[a.txt]"],
+])
+def test_train_check_accepts_good_configs(train_script, tmp_path, overrides):
+    """The checks refuse nothing the config files or the library allow."""
+    train_script.check(compose(overrides, tmp_path / "run"))
+
+
 def test_unknown_key_without_plus_is_refused_by_hydra(tmp_path):
     from hydra.errors import ConfigCompositionException
 
