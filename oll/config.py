@@ -21,7 +21,6 @@ import os
 from collections.abc import Mapping
 
 
-
 class ConfigError(ValueError):
     """A training config key or value that is not allowed (one line naming the key)."""
 

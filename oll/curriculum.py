@@ -29,7 +29,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from oll.layers import PARADIGMS, CurriculumError, Layer, is_integer, classify
+from oll.layers import PARADIGMS, CurriculumError, Layer, classify, is_integer
 from oll.params import ParamBlock, ParamError, Registry
 
 _BLOCK_FIELDS = {"size", "names", "params", "default", "lower", "upper", "scale", "description"}

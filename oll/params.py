@@ -349,13 +349,16 @@ def read_param_lines(path) -> list[ParamLine]:
             cols.append(at + 1)
             at += len(part.strip())
         parts = [p.strip() for p in parts]
-        fail = lambda msg, col: ParamError(msg, path, lineno, col)
+
+        def fail(msg, col, lineno=lineno):
+            return ParamError(msg, path, lineno, col)
+
         if len(parts) == 1:
             raise fail(f"expected a value after parameter name '{parts[0]}' (expected "
                        "'name<TAB>value')", cols[0] + len(parts[0]))
         if len(parts) > 2:
             raise fail(f"expected 'name<TAB>value', got {stripped!r}", cols[2])
-        name, text = parts[0][1:] if parts[0].startswith("$") else parts[0], parts[1]
+        name, text = parts[0].removeprefix("$"), parts[1]
         if not name:
             raise fail("expected a parameter name after '$'", cols[0] + 1)
         try:

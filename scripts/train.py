@@ -34,7 +34,7 @@ def _group_file(group: str) -> str:
                     rel = os.path.relpath(path)
                     return path if rel.startswith("..") else rel
             return f"{group}={choice}"
-    except Exception:  # only for a message: never hide the error being reported
+    except (AttributeError, KeyError, TypeError, ValueError):  # only for a message
         pass
     return group
 

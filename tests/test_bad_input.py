@@ -73,7 +73,8 @@ def compose(overrides, run_dir):
 
 
 # -- scripts/train.py -------------------------------------------------------------------------
-SYNTH_TEXT = open(SYNTHETIC).read()
+with open(SYNTHETIC) as _f:
+    SYNTH_TEXT = _f.read()
 CURRICULUM_FILES = {  # group files put on hydra's search path (tmp/curriculum/<name>.yaml)
     "empty": "",
     "listy": "- a\n- b\n",
@@ -197,7 +198,7 @@ def test_train_script_exits_with_one_line(tmp_path, override, fragment):
     p = subprocess.run(
         [sys.executable, os.path.join(ROOT, "scripts/train.py"), f"run_dir={tmp_path}/run",
          f"hydra.run.dir={tmp_path}/hydra", override],
-        cwd=ROOT, capture_output=True, text=True, timeout=120)
+        cwd=ROOT, capture_output=True, text=True, timeout=120, check=False)
     assert p.returncode == 1, p.stdout + p.stderr
     assert p.stderr.strip().splitlines() == [p.stderr.strip()] and fragment in p.stderr
     assert "Traceback" not in p.stdout + p.stderr
@@ -326,20 +327,20 @@ SKILL = ("PARAM $a lower -10 upper 10 scale 1\n"
          "    wait {wait} end\n"
          "  ENDSTATE\n"
          "ENDSKILL\n")
-OK = dict(x="0", target="$a", wait="0.2")
+OK = {"x": "0", "target": "$a", "wait": "0.2"}
 SKILL_CASES = [  # (field changes, line, col, fragment)
-    (dict(wait="-1"), 7, 10, "wait time is -1 s: a keyframe cannot last less than 0 s"),
-    (dict(wait="-(0.5)"), 7, 10, "wait time is -0.5 s"),
-    (dict(wait="1e400"), 7, 10, "number 1e400 is out of range"),
-    (dict(wait="$w"), 7, 10, "wait time at the defaults is -0.5 s"),  # param file: w = -0.5
-    (dict(target="1e30"), 6, 20, "number 1e30 is out of range: numbers in a skill lie within"
-                                 " +-1e6"),
-    (dict(target="-1e400"), 6, 21, "number 1e400 is out of range"),
-    (dict(target="1e5 * 1e5"), 6, 24, "target of EFF_LA1 is 1e+10, out of range"),
-    (dict(x="2e6"), 4, 14, "number 2e6 is out of range"),
-    (dict(x="1e4 * $a * 1e3"), 4, 23, "ballpose x is 1e+07, out of range"),
-    (dict(target="EFF_la2"), 6, 20, "expected a number, a $parameter or '('"),  # handled
-    (dict(target="$b"), 6, 20, "parameter $b has no declaration"),  # already handled
+    ({"wait": "-1"}, 7, 10, "wait time is -1 s: a keyframe cannot last less than 0 s"),
+    ({"wait": "-(0.5)"}, 7, 10, "wait time is -0.5 s"),
+    ({"wait": "1e400"}, 7, 10, "number 1e400 is out of range"),
+    ({"wait": "$w"}, 7, 10, "wait time at the defaults is -0.5 s"),  # param file: w = -0.5
+    ({"target": "1e30"}, 6, 20,
+     "number 1e30 is out of range: numbers in a skill lie within +-1e6"),
+    ({"target": "-1e400"}, 6, 21, "number 1e400 is out of range"),
+    ({"target": "1e5 * 1e5"}, 6, 24, "target of EFF_LA1 is 1e+10, out of range"),
+    ({"x": "2e6"}, 4, 14, "number 2e6 is out of range"),
+    ({"x": "1e4 * $a * 1e3"}, 4, 23, "ballpose x is 1e+07, out of range"),
+    ({"target": "EFF_la2"}, 6, 20, "expected a number, a $parameter or '('"),  # handled
+    ({"target": "$b"}, 6, 20, "parameter $b has no declaration"),  # already handled
 ]
 
 
