@@ -5,8 +5,9 @@ y to the left, z up, origin at the centre spot. Goals sit behind the goal lines 
 
 Collisions are explicit <pair>s only (see envs/nao/model.py): every robot collider against
 the floor and the ball, capsule bumpers between robots, ball against floor (condim 6 with a
-small rolling resistance, so a kicked ball slows down and stops), optionally ball against
-the goal posts and bar. The ball's free joint also carries SimSpark's drag (0.01 linear,
+small rolling resistance, so a kicked ball slows down and stops), ball against the goal
+posts and bar (capsules, ``BuildOptions.goal_colliders``, on by default; the robot does not
+touch them, and the goal has no net: a ball between the posts rolls on behind the line). The ball's free joint also carries SimSpark's drag (0.01 linear,
 5e-5 angular) as joint damping.
 """
 from __future__ import annotations
@@ -40,6 +41,11 @@ BEAM_HEIGHT = 0.4  # torso z of a beamed robot in the server rules
 # 1 m drop (SimSpark: 0.8 above 0.8 m/s). A positive (timeconst, dampratio) with such low
 # damping makes MuJoCo's stiffness 1/(tc*ratio)^2 too stiff for the step and gains energy.
 BALL_FLOOR_SOLREF = "-6000 -10"
+# Ball against the goal posts and bar (capsules of GOAL_POST_RADIUS): the floor's soft spring
+# lets a 10 m/s ball sink 13 cm, through a 2 cm post; this one (200 rad/s, 1.0 rad per 5 ms
+# step, still stable) stops head-on shots up to ~10 m/s (about twice the robot's hardest
+# kick) in front of the line, rebounding with ~0.4-0.5 of their speed.
+GOAL_SOLREF = "-40000 -20"
 
 
 def _fmt(v):
@@ -141,7 +147,7 @@ def add_contact_pairs(contact, types, with_ball, o):
             for tag in ("p", "n"):
                 for part in ("post_l", "post_r", "bar"):
                     ET.SubElement(contact, "pair", name=f"ball-goal_{tag}_{part}", geom1="ball",
-                                  geom2=f"goal_{tag}_{part}", condim="3", solref=BALL_FLOOR_SOLREF)
+                                  geom2=f"goal_{tag}_{part}", condim="3", solref=GOAL_SOLREF)
     if n > 1 and o.robot_robot:
         for i in range(n):
             for j in range(i + 1, n):

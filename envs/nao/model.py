@@ -108,7 +108,7 @@ class BuildOptions:
     robot_robot: bool = True  # capsule bumpers between robots (torso, legs)
     floor_friction: float = 1.0
     ball_rolling_friction: float = 0.0005  # m, rolling resistance of the ball on the floor
-    goal_colliders: bool = False  # goal posts and bar collide with the ball
+    goal_colliders: bool = True  # goal posts and bar collide with the ball (capsules; not the robot)
 
 
 # Names of the collider geoms of one robot (without prefix), per contact set.
