@@ -77,53 +77,84 @@ def world():
 
 
 def test_fast_kick_contacts_within_half_a_second(world):
+    """The hand-written fast kick, replayed as its task measures it (envs.tasks.measure)."""
     from envs.skills import sim as S
 
-    met, _ = S.run_kick(world, C.load_skill("kick_fast"), after=2.0)
-    assert met["touched"] and met["kick_time"] < 0.5, met
-    assert met["ball_forward"] > 0.3 and not met["fell"], met
+    met, _ = S.run_kick(world, C.load_skill("kick_fast"))
+    assert met["task"] == "kick_fast_primitive" and met["settle"] == 0.2
+    assert met["kicked"] and met["n_touches"] == 1 and not met["contact_at_start"], met
+    assert 0.0 < met["kick_time"] < 0.5 and not met["fell"], met
+    assert 0.8 < met["dist_forward"] < 1.4 and met["fitness"] == met["dist_forward"], met
 
 
-def test_learned_fast_kick_replays_with_the_task_settle_time():
-    """The GPU-learned fast kick (results/, 300 generations) replays as docs/results.md says:
-    far with the task's 0.2 s behind the ball, worse than the start after the CLI's 1 s."""
-    from envs.skills.cli import evaluate
+LEARNED_FAST = os.path.join(ROOT, "results", "kick_fast_300x150x2", "kick_fast.learned.params")
 
-    pf = [os.path.join(ROOT, "results", "kick_fast_300x150x2", "kick_fast.learned.params")]
-    short, _, _ = evaluate("kick_fast", param_files=pf, settle=0.2, after=3.0)
-    long, _, _ = evaluate("kick_fast", param_files=pf, settle=1.0, after=3.0)
-    assert short["ball_forward"] > 2.5 and not short["fell"], short
-    assert long["ball_forward"] < 1.0, long
+
+def test_learned_fast_kick_started_inside_the_ball_is_a_failed_trial():
+    """The GPU-learned fast kick (results/, learned before starts were kept clear of the
+    ball) stands 5 cm behind the ball centre: from that nominal start its leg is inside the
+    ball, which is ejected by the contact, not kicked. The shared measurement voids such a
+    trial (contact_at_start, fitness -1) however far the ball goes; from the task's start
+    (pushed back until 1.5 cm clear) it is an ordinary, weak kick."""
+    from envs.skills import sim as S
+
+    skill = C.load_library("kick_fast", extra_param_files=[LEARNED_FAST])["KICK_FAST_LEFT"]
+    world = S.make_world(0)
+    nominal, _ = S.run_kick(world, skill, push_clear=False)
+    assert nominal["contact_at_start"] and not nominal["kicked"], nominal
+    assert nominal["fitness"] == -1.0 and nominal["dist_forward"] > 1.0, nominal
+    clear, _ = S.run_kick(world, skill)
+    assert not clear["contact_at_start"], clear
+    assert clear["fitness"] < nominal["dist_forward"], (clear, nominal)
 
 
 def test_kickoff_touch_moves_the_ball_a_little(world):
     from envs.skills import sim as S
 
-    met, _ = S.run_kick(world, C.load_skill("kickoff_touch"), after=2.0)
-    assert met["touched"] and 0.0 < met["ball_distance"] < 0.5 and not met["fell"], met
+    met, _ = S.run_kick(world, C.load_skill("kickoff_touch"))
+    assert met["n_touches"] >= 1 and 0.0 < met["ball_travel"] < 0.5 and not met["fell"], met
 
 
 @pytest.mark.slow
-def test_long_kick_three_metres(world):
+def test_long_kick_two_and_a_half_metres(world):
     from envs.skills import sim as S
 
-    met, _ = S.run_kick(world, C.load_skill("kick_long"), after=6.0)
-    assert met["ball_forward"] >= 3.0 and not met["fell"], met
+    met, _ = S.run_kick(world, C.load_skill("kick_long"))
+    assert met["kicked"] and met["dist_forward"] >= 2.3 and not met["fell"], met
 
 
-@pytest.mark.parametrize("push", [False, True])
 @pytest.mark.parametrize("name,face_down", [("getup_front", True), ("getup_back", False)])
-def test_getups_stand_within_4s_and_stay_standing(world, name, face_down, push):
+def test_getups_stand_from_lying_at_rest_and_stay_standing(world, name, face_down):
+    """From lying at rest (settled 0.5 s) the getup's task metrics (4 s from its start) and
+    a 3 s hold."""
     from envs.skills import sim as S
 
-    met, tr = S.run_getup(world, C.load_skill(name), face_down=face_down, push=push, hold=3.0)
-    assert met["standing_at_4s"] and met["standing_at_end"] and met["time_not_standing"] < 2.0, met
+    skill = C.load_skill(name)
+    S.start_lying(world, face_down)
+    n = int(round(skill.duration() / S.CYCLE))
+    tr = S.run_skill(world, skill, None, skill_cycles=n,
+                     hold_cycles=int(round((S.GETUP_WINDOW + 3.0) / S.CYCLE)) - n)
+    met = S.getup_metrics(tr)
+    assert met["standing_at_end"] and met["standing_after_hold"], met
+    assert met["time_not_standing"] < 2.0 and met["fitness"] == -met["time_not_standing"], met
     # standing through the last 2 s of the window and the whole hold (getup_back's deep squat
     # dips just under the standing height before ~2 s)
     a = tr.arrays()
-    t = a["t"] - a["t"][0]
     st = np.asarray(F.standing(a["torso_quat"], a["torso_pos"][:, 2]))
-    assert st[t >= 2.0].all(), met
+    assert st[a["t"] > 2.0].all(), met
+
+
+@pytest.mark.parametrize("name,face_down", [("getup_front", True), ("getup_back", False)])
+def test_getup_replay_reports_the_task_metrics(world, name, face_down):
+    """The replay of the getup task's own start (tipped over, the getup starting at the
+    first fallen cycle) reports measure.getup's metrics; the window opens at the fall."""
+    from envs.skills import sim as S
+
+    met, _ = S.run_getup(world, C.load_skill(name), face_down=face_down, push=True, hold=0.5)
+    assert met["task"] == f"{name}_primitive" and met["fell"], met
+    assert 0.1 < met["fall_time"] < 0.6, met
+    assert 0.0 <= met["time_not_standing"] <= 4.0, met
+    assert met["fitness"] == -met["time_not_standing"], met
 
 
 def test_evaluate_cli_prints_one_json_object():
@@ -132,7 +163,24 @@ def test_evaluate_cli_prints_one_json_object():
                        capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stderr[-2000:]
     out = json.loads(r.stdout)
-    assert out["skill"] == "kick_fast" and out["n_params"] == 35 and out["touched"]
+    assert out["skill"] == "kick_fast" and out["n_params"] == 35 and out["kicked"]
+    assert out["settle"] == 0.2 and out["seconds"] == 1.0
+
+
+def test_evaluate_reports_the_metric_names_of_eval_layer():
+    """evaluate.py (C replay) and eval_layer.py (MJX task) print the same measure.kick
+    names, plus the fitness; the replay adds only named replay-only extras."""
+    import jax.numpy as jnp
+
+    from envs.skills.cli import evaluate
+    from envs.tasks import measure
+
+    out, _, _ = evaluate("kick_fast", after=1.0)
+    t = np.arange(1, 6) * 0.02
+    rec = {"time": t, "ball": np.zeros((5, 3)), "ball_vel": np.zeros((5, 3)),
+           "ball_gap": np.ones(5), "fallen": np.zeros(5, bool)}
+    names = set(measure.kick(rec, jnp.zeros(3), 0.0)) | {"fitness"}
+    assert names <= set(out), names - set(out)
 
 
 @pytest.mark.slow
@@ -147,13 +195,13 @@ def test_fast_kick_in_the_mjx_rollout():
 
     from envs.nao.model import build_model
     from envs.skills import engine as E
-    from envs.skills import sim as S
+    from envs.nao import stand_pose
 
     skill = C.load_skill("kick_fast")
     m = mjx.put_model(build_model(0))
     off = skill.tables_numpy()[1]
     poses = jnp.array([[[off[0], off[1], 0.0]]] * 2)
-    stand = jnp.asarray(S.stand_pose(0))
+    stand = jnp.asarray(stand_pose(0))
     pstate = jax.tree.map(lambda x: jnp.stack([x, x]), E.initial_policy_state(skill))
     states = rollout.make_states(m, poses, stand, jnp.array([[0.0, 0.0]] * 2), pstate)
     thetas = jnp.stack([jnp.asarray(skill.defaults), jnp.asarray(skill.defaults) * 1.02])

@@ -47,20 +47,27 @@ class CSim:
         field.beam(self.m, self.d, poses, joint_q, ball, z)
         self._start()
 
-    def velocity(self, targets):
+    def velocity(self, targets, scale=1.0):
+        """Velocity commands of the P(D) law; ``scale`` multiplies its output per joint (the
+        skill language's setscale, as ``envs.rollout.JointCommand.scale``). Non-finite
+        targets hold the current angle, as in the rollout."""
         L = self.L
         q = self.d.qpos[L.qadr]
-        vel, e = velocity_command(self.cfg, np.asarray(targets, float).reshape(q.shape), q,
-                                  self.e_prev, joint_ranges(self.m, L),
+        targets = np.asarray(targets, float).reshape(q.shape)
+        targets = np.where(np.isfinite(targets), targets, q)
+        cfg = self.cfg if np.all(np.asarray(scale) == 1.0) else self.cfg.replace(
+            scale=self.cfg.scale * np.asarray(scale, float))
+        vel, e = velocity_command(cfg, targets, q, self.e_prev, joint_ranges(self.m, L),
                                   max_speeds(self.m, L))
         return vel, e
 
-    def step(self, targets=None, velocity=None) -> Obs:
-        """Advance one agent cycle with joint-angle targets (rad; (H,) or (R, H)) or, if
-        `velocity` is given, with raw velocity commands. Returns the new observation."""
+    def step(self, targets=None, velocity=None, scale=1.0) -> Obs:
+        """Advance one agent cycle with joint-angle targets (rad; (H,) or (R, H)) and output
+        scales, or, if `velocity` is given, with raw velocity commands. Returns the new
+        observation."""
         L = self.L
         if velocity is None:
-            velocity, self.e_prev = self.velocity(targets)
+            velocity, self.e_prev = self.velocity(targets, scale)
         self.d.ctrl[L.act] = np.asarray(velocity).reshape(L.act.shape)
         prev_vel = np.array(self.d.qvel[L.root_dadr[:, None] + np.arange(3)])
         for _ in range(self.n_sub):

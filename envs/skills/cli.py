@@ -4,11 +4,16 @@
     python scripts/evaluate.py getup_back --push --json
     python scripts/evaluate.py kick_long --video docs/img/skill_kick_long.mp4
 
-Getups start lying face down / up at rest (``--push``: standing, pushed over); metrics are
-the task's (time not standing over 4 s, standing at 4 s and after a hold). Kicks start
-standing at the skill's ball offsets behind a ball on the centre spot; metrics: ball distance
-forward / sideways / in the air, kick time (first contact), fell. Physics: MuJoCo C with the
-rollout's servo law and 20 ms agent cycle (``envs.skills.sim``).
+MuJoCo C replay of the skill's MJX training task (``envs.skills.sim``): the task's policy,
+per-cycle record and measurement (``envs.tasks.measure``), so the metric names and
+definitions are the ones ``scripts/eval_layer.py`` prints for the task (kicks: fitness,
+kicked, kick_time, dist_forward, ...; getups: fitness, time_not_standing, standing_at_end).
+Getups start as the task's starts without noise: placed lying face down / up 2 mm above the
+floor (``--push``: the settled stand tipped over at ``--push-speed``); the getup starts when
+the robot is fallen and is measured over the task's 4 s from then, then held
+(``standing_after_hold``). Kicks start as the task (settled stand moved to the skill's ball
+offset, pushed back until 1.5 cm clear of the ball, no beam noise), ``--settle`` s (default
+the task's 0.2) before the kick, measured over the task's window (``--after``).
 """
 from __future__ import annotations
 
@@ -34,11 +39,18 @@ def _parser(skill):
     p.add_argument("--side", choices=("left", "right"), default="left",
                    help="kicks: which leg (the right one is the REFLECTed skill)")
     p.add_argument("--push", action="store_true", help="getups: fall from standing (pushed)")
+    p.add_argument("--push-speed", type=float, default=3.75,
+                   help="getups with --push: tipping rate, rad/s (the task samples 2.5-5)")
     p.add_argument("--hold", type=float, default=3.0, help="getups: seconds held after 4 s")
-    p.add_argument("--after", type=float, default=5.0, help="kicks: seconds simulated after")
-    p.add_argument("--settle", type=float, default=1.0,
-                   help="kicks: seconds standing behind the ball before the kick (the MJX "
-                        "training tasks use 0.2)")
+    p.add_argument("--after", type=float, default=None,
+                   help="kicks: seconds measured from the kick's start (default: the task's, "
+                        "e.g. 3 for kick_fast, 5 for kick_long)")
+    p.add_argument("--settle", type=float, default=None,
+                   help="kicks: seconds standing behind the ball before the kick (default: "
+                        "the MJX task's, 0.2)")
+    p.add_argument("--task", default=None,
+                   help="kicks: which task's measurement (default: the skill's own task, e.g. "
+                        "kick_long_primitive; kick_high_primitive / kick_low_primitive)")
     return p
 
 
@@ -57,8 +69,10 @@ def _quiet_imports():
 
 
 def evaluate(skill: str, body_type: int = 0, side: str = "left", param_files=(),
-             push: bool = False, hold: float = 3.0, after: float = 5.0, settle: float = 1.0):
-    """(metrics dict, trace, world) of one run."""
+             push: bool = False, hold: float = 3.0, after=None, settle=None, task=None,
+             push_speed: float = 3.75):
+    """(metrics dict, trace, world) of one run; kicks: ``after`` / ``settle`` default to the
+    task's window and settle time."""
     from .compiler import load_library
     from . import sim as S
 
@@ -69,9 +83,11 @@ def evaluate(skill: str, body_type: int = 0, side: str = "left", param_files=(),
     sk = skills[names[1] if (side == "right" and len(names) > 1) else names[0]]
     world = S.make_world(body_type, with_ball=True)
     if skill in GETUPS:
-        met, tr = S.run_getup(world, sk, face_down=GETUPS[skill], push=push, hold=hold)
+        met, tr = S.run_getup(world, sk, face_down=GETUPS[skill], push=push, hold=hold,
+                              speed=push_speed)
     else:
-        met, tr = S.run_kick(world, sk, settle=settle, after=after)
+        met, tr = S.run_kick(world, sk, settle=settle, seconds=after, task=task,
+                             skill_name=skill)
     out = dict(skill=skill, name=sk.name, body_type=body_type, n_params=sk.n_params,
                n_keyframes=sk.n_keyframes, duration=round(sk.duration(), 3))
     out.update(met)
@@ -129,7 +145,8 @@ def main(skill, argv=None) -> int:
     _quiet_imports()
     with contextlib.redirect_stdout(sys.stderr):
         out, tr, world = evaluate(skill, args.body_type, args.side, args.params, args.push,
-                                  args.hold, args.after, args.settle)
+                                  args.hold, args.after, args.settle, args.task,
+                                  args.push_speed)
         if args.video:
             out["video"] = write_video(world, tr, args.video)
     out["expected_n_params"] = SKILL_PARAM_COUNTS[skill]

@@ -1,36 +1,43 @@
-"""Skill tasks stepped with MuJoCo C (one world, the rollout's servo law and 20 ms cycle).
+"""MuJoCo C replays of the skill tasks: one world, the training task's start, policy and
+measurement.
 
-Used to hand-tune the library skills, by ``scripts/evaluate.py <skill>`` and by the physics
-tests. The batched MJX path runs the same keyframe engine through ``envs.rollout``.
+``scripts/evaluate.py <skill>`` and the physics tests use this; the batched MJX tasks
+(``envs.tasks.kick``, ``envs.tasks.getup``) are what training optimises. So that the replay
+reports what training optimises, it shares every piece it can with them:
 
-The engine's keyframe targets are computed by the JAX engine (open loop: targets do not
-depend on sensors once the skill has started); the controller scale is folded into the
-target each cycle (``engine.effective_targets``), as in the MJX policy hook.
+- config: the declared task's resolved config (``oll.tasks.configure``: settle, window,
+  clearance, physics);
+- start: the task's start without noise, built on this world's kinematics: kicks from the
+  task's settled stand (``kick.settled_stand``) moved to the skill's ball offset and pushed
+  back until ``clearance`` clear of the ball (``starts.push_clear``); getups placed lying
+  2 mm above the floor or tipped over as one rigid body (``starts.tipping_velocity``);
+- policy: ``envs.tasks.common.skill_policy`` (hold until the skill's start time, or for
+  getups until the robot is fallen; then the keyframe engine, whose controller scales
+  multiply the P(D) output as in the rollout), jitted, called once per 20 ms cycle;
+- record: ``envs.tasks.common.Recorder`` vmapped over the trace's cycles (ball position and
+  velocity, ball-robot collider gap, fallen / standing, trigger);
+- metrics and fitness: ``envs.tasks.measure`` (``kick``, ``getup``) and the task's fitness.
 
-Task start states and metrics:
-- getup (``getup_front`` / ``getup_back``): the robot lies face down / up at rest (or is
-  pushed over from standing), the getup runs, then the stand pose is held. Metrics: time not
-  standing over the first 4 s, standing at 4 s, standing at the end of a hold, fell again.
-- kicks: the robot stands at the skill's ballpose behind a ball at the centre spot, holds the
-  stand pose for `settle` s, runs the kick, then stands. Metrics: ball distance forward (x),
-  sideways, distance travelled in the air before first landing, max height, kick time (first
-  contact after the kick started), fell.
+A few replay-only facts the task does not measure (a getup's hold after its window, the
+ball's final sideways offset) carry names no task metric has. The older at-rest starts
+(:func:`start_lying`, :func:`start_pushed`) stay for the getup tests.
 """
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
+from types import SimpleNamespace
 from typing import Optional
 
 import numpy as np
 
 from envs.nao import stand_pose  # noqa: F401  (the one stand pose; callers use sim.stand_pose)
-from envs.nao.geometry import sole_corners
+from envs.rollout import CYCLE
+from envs.tasks.measure import GETUP_WINDOW  # noqa: F401  (s scored after the fall)
 
 from . import fall as F
 from .compiler import CompiledSkill
-
-CYCLE = 0.02
 
 
 @dataclass
@@ -38,6 +45,7 @@ class World:
     body_type: int
     m: object
     sim: object  # envs.nao.sim.CSim
+    _cache: dict = field(default_factory=dict, repr=False)
 
     @property
     def n(self):
@@ -52,92 +60,144 @@ def make_world(body_type: int = 0, with_ball: bool = True, **options) -> World:
     return World(body_type, m, CSim(m))
 
 
-def skill_targets(skill: CompiledSkill, theta, q0, n_cycles: int):
-    """(targets (T, n), scales (T, n), done (T,)) of a skill started from joint angles q0."""
-    import jax.numpy as jnp
-
-    from . import engine as E
-
-    n = len(q0)
-    padded = 50 * max(1, math.ceil(n_cycles / 50))  # few distinct lengths -> few compiles
-    t, s, d = E.run_open_loop(skill, jnp.asarray(skill.defaults if theta is None else theta),
-                              jnp.asarray(q0, jnp.float32), padded, n_joints=n)
-    return (np.asarray(t, np.float64)[:n_cycles], np.asarray(s, np.float64)[:n_cycles],
-            np.asarray(d)[:n_cycles])
+# ----------------------------------------------------------------------------------------
+# Replaying the task policy and recording what the task records
+# ----------------------------------------------------------------------------------------
 
 
 @dataclass
 class Trace:
-    """What happened in one run (per agent cycle)."""
+    """What happened in one replay, per 20 ms cycle (after each cycle, as the rollout's
+    trajectory): observations and the geom poses the task's recorder reads."""
 
+    world: Optional[World] = None
     t: list = field(default_factory=list)
-    torso_pos: list = field(default_factory=list)
-    torso_quat: list = field(default_factory=list)
-    ball_pos: list = field(default_factory=list)
-    q: list = field(default_factory=list)
-    phase: list = field(default_factory=list)  # 'settle', 'skill', 'hold'
-    ball_touch: list = field(default_factory=list)
-    qpos: list = field(default_factory=list)  # full qpos, for replay/video
+    obs: list = field(default_factory=list)  # envs.nao.obs.Obs (numpy)
+    geom_xpos: list = field(default_factory=list)
+    geom_xmat: list = field(default_factory=list)
+    qpos: list = field(default_factory=list)  # full qpos, for video
+    ps: list = field(default_factory=list)  # the policy state after each cycle
+    start_time: float = 0.0  # s: when the skill was to start (its trigger may come earlier)
+
+    def add(self, world: World, obs, ps):
+        d = world.sim.d
+        self.t.append(float(obs.time))
+        self.obs.append(obs)
+        self.ps.append(ps)
+        self.geom_xpos.append(np.array(d.geom_xpos))
+        self.geom_xmat.append(np.array(d.geom_xmat))
+        self.qpos.append(np.array(d.qpos))
 
     def arrays(self):
-        return {k: np.asarray(v) for k, v in self.__dict__.items()}
+        """Per-cycle numpy arrays: t, torso_pos, torso_quat, ball_pos, q, qpos."""
+        return {"t": np.asarray(self.t), "qpos": np.asarray(self.qpos),
+                **{k: np.stack([getattr(o, f) for o in self.obs])
+                   for k, f in (("torso_pos", "torso_pos"), ("torso_quat", "torso_quat"),
+                                ("ball_pos", "ball_pos"), ("q", "q"))}}
 
 
-def _ball_touched(world: World) -> bool:
+def task_recorder(world: World, with_ball: bool):
+    """The MJX tasks' per-cycle recorder for this world (``envs.tasks.common.Recorder``):
+    kicks record the ball and its gap to the robot's colliders, getups only the robot."""
+    from envs.tasks import common
+
+    if not with_ball:
+        return common.Recorder(None, -1)
+    return common.Recorder(common.BallGap.of(world.m), int(world.sim.L.ball_qadr))
+
+
+def record(tr: Trace, recorder) -> dict:
+    """The recorder's per-cycle arrays (numpy, leading axis = cycles) for a trace: the same
+    function the MJX rollout scans, vmapped over the trace's cycles."""
+    import jax
+
+    key = ("record", id(recorder))
+    fn = tr.world._cache.get(key)
+    if fn is None:
+        def one(obs, ps, time, xpos, xmat):
+            state = SimpleNamespace(obs=obs, policy_state=ps, time=time,
+                                    data=SimpleNamespace(geom_xpos=xpos, geom_xmat=xmat))
+            return recorder(state)
+
+        fn = tr.world._cache[key] = (jax.jit(jax.vmap(one)), recorder)
+    stack = functools.partial(jax.tree.map, lambda *x: np.stack(x))
+    out = fn[0](stack(*tr.obs), stack(*tr.ps), np.asarray(tr.t, np.float32),
+                np.stack(tr.geom_xpos), np.stack(tr.geom_xmat))
+    return {k: np.asarray(v) for k, v in out.items()}
+
+
+def restart(world: World, qpos) -> np.ndarray:
+    """Start a trial from ``qpos`` at rest, as the MJX tasks do (fresh data: zero
+    velocities, controls and warm start; servo memory cleared; time 0). Returns the joint
+    angles q0 the skill policy holds before its start."""
     import mujoco
 
-    m, d = world.m, world.sim.d
-    ball = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "ball")
-    floor = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "floor")
-    for i in range(d.ncon):
-        c = d.contact[i]
-        if ball in (c.geom1, c.geom2) and floor not in (c.geom1, c.geom2):
-            return True
-    return False
-
-
-def _record(world: World, tr: Trace, obs, phase):
-    tr.t.append(float(obs.time))
-    tr.torso_pos.append(np.array(obs.torso_pos))
-    tr.torso_quat.append(np.array(obs.torso_quat))
-    tr.ball_pos.append(np.array(obs.ball_pos))
-    tr.q.append(np.array(obs.q))
-    tr.phase.append(phase)
-    tr.ball_touch.append(_ball_touched(world))
-    tr.qpos.append(np.array(world.sim.d.qpos))
-
-
-def run_skill(world: World, skill: CompiledSkill, theta=None, *, settle_targets=None,
-              settle_cycles: int = 0, skill_cycles: Optional[int] = None, hold_targets=None,
-              hold_cycles: int = 0, tr: Optional[Trace] = None) -> Trace:
-    """From the current state: hold `settle_targets`, run the skill, hold `hold_targets`
-    (the skill's final targets if None)."""
     sim = world.sim
-    tr = tr or Trace()
+    mujoco.mj_resetData(world.m, sim.d)
+    sim.d.qpos[:] = qpos
+    mujoco.mj_forward(world.m, sim.d)
+    sim._start()
+    return np.array(sim.obs.q)
+
+
+def replay(world: World, skill: CompiledSkill, theta=None, *, n_cycles: int,
+           start_time: float = 0.0, q0=None, hold=None, on_fall: bool = False) -> Trace:
+    """Run the MJX tasks' skill policy (``envs.tasks.common.skill_policy``) for ``n_cycles``
+    cycles from the current state: hold ``hold`` (default ``q0``, default the current joint
+    angles) until ``start_time`` (or, ``on_fall``, until the robot is fallen), then the
+    skill, then its final targets."""
+    import jax
+    import jax.numpy as jnp
+
+    from envs.tasks import common
+
+    from . import engine as E
+
+    sim = world.sim
+    q0 = np.array(sim.obs.q) if q0 is None else np.asarray(q0)
+    th = jnp.asarray(skill.defaults if theta is None else theta, jnp.float32)
+    q0j = jnp.asarray(q0, jnp.float32)
+    hold = q0j if hold is None else jnp.asarray(hold, jnp.float32)
+    ps = common.SkillPolicyState(E.init(skill, th, q0j, body_type=world.body_type),
+                                 jnp.float32(start_time), hold, on_fall=jnp.asarray(on_fall),
+                                 started=jnp.asarray(False), run=jnp.asarray(True))
+    policy = world._cache.get("policy")
+    if policy is None:
+        policy = world._cache["policy"] = jax.jit(common.skill_policy)
+    tr = Trace(world=world, start_time=float(start_time))
     obs = sim.obs
-    for _ in range(settle_cycles):
-        obs = sim.step(settle_targets)
-        _record(world, tr, obs, "settle")
-    if skill_cycles is None:
-        skill_cycles = int(round(skill.duration(theta) / CYCLE))
-    q0 = np.array(obs.q)
-    tgt, scl, _ = skill_targets(skill, theta, q0, max(skill_cycles, 1))
-    for k in range(skill_cycles):
-        q = np.array(sim.obs.q)
-        obs = sim.step(q + scl[k] * (tgt[k] - q))
-        _record(world, tr, obs, "skill")
-    final = tgt[max(skill_cycles, 1) - 1] if hold_targets is None else hold_targets
-    for _ in range(hold_cycles):
-        obs = sim.step(final)
-        _record(world, tr, obs, "hold")
+    for _ in range(n_cycles):
+        cmd, ps = policy(None, obs, ps)
+        obs = sim.step(np.asarray(cmd.targets, float), scale=np.asarray(cmd.scale, float))
+        tr.add(world, obs, ps)
     return tr
 
 
-# ----------------------------------------------------------------------------------------
-# Getup task
-# ----------------------------------------------------------------------------------------
+def run_skill(world: World, skill: CompiledSkill, theta=None, *, settle_cycles: int = 0,
+              skill_cycles: Optional[int] = None, hold_cycles: int = 0, **_old) -> Trace:
+    """:func:`replay` for ``settle_cycles + skill_cycles + hold_cycles`` cycles, the skill
+    starting after ``settle_cycles``. (Older callers' ``settle_targets`` / ``hold_targets``
+    are ignored: the task policy holds the start angles before and the skill's final
+    targets after the skill.)"""
+    if skill_cycles is None:
+        skill_cycles = int(round(skill.duration(theta) / CYCLE))
+    return replay(world, skill, theta, n_cycles=settle_cycles + skill_cycles + hold_cycles,
+                  start_time=settle_cycles * CYCLE)
 
-GETUP_WINDOW = 4.0  # s: the task measures time not standing over this window
+
+def _plain(v):
+    """A scalar metric as a JSON-able Python value."""
+    a = np.asarray(v)
+    if a.dtype == bool:
+        return bool(a)
+    if np.issubdtype(a.dtype, np.integer):
+        return int(a)
+    return round(float(a), 4)
+
+
+# ----------------------------------------------------------------------------------------
+# Start states at rest (MuJoCo C): lying placed and settled, or pushed over and come to rest
+# ----------------------------------------------------------------------------------------
 
 
 def lying_joint_pose(body_type: int = 0) -> np.ndarray:
@@ -171,88 +231,188 @@ def start_lying(world: World, face_down: bool, yaw: float = 0.0, settle: float =
     return pose
 
 
-def _sole_corners(world: World) -> np.ndarray:
-    """World coordinates of the lower four corners of each of the robot's sole boxes."""
-    d = world.sim.d
-    c = sole_corners(d.geom_xpos, d.geom_xmat, world.m.geom_size, world.sim.L)[0]
-    boxes = c.reshape(-1, 8, 3)
-    low = np.take_along_axis(boxes, np.argsort(boxes[..., 2], axis=-1)[..., :4, None], axis=1)
-    return low.reshape(-1, 3)
-
-
 def start_pushed(world: World, face_down: bool, speed: float = 2.5, max_time: float = 3.0):
     """Stand, get pushed over, fall, and come to rest lying.
 
-    The push tips the whole standing robot, as one rigid body, about the front edge of its
-    soles (face down) or their back edge (face up): the torso gets an angular velocity of
-    `speed` rad/s about its left axis and the matching linear velocity (joint velocities
-    stay zero, so the feet roll over their edge instead of pressing into the floor; a bare
-    angular velocity on the free joint is absorbed by the foot contacts). The stand pose is
-    held while falling; the state is returned once the robot is fallen and at rest (or
-    after `max_time` s)."""
+    The push is the getup task's (:func:`tip_over`) applied after a 0.2 s stand from the
+    beam: the standing robot tips, as one rigid body, about the front edge of its soles (face down) or their back edge (face
+    up) at ``speed`` rad/s, joint velocities zero (a bare angular velocity on the free joint
+    is absorbed by the foot contacts). The stand pose is held while falling; the state is
+    left in the world once the robot is fallen and at rest (or after ``max_time`` s)."""
     import mujoco
 
     sim = world.sim
     stand = stand_pose(world.body_type)
-    ball = np.array([5.0, 5.0, 0.042]) if sim.L.has_ball else None
-    sim.beam(np.array([[0.0, 0.0, 0.0]]), joint_q=stand[None], ball=ball)
-    for _ in range(10):
+    sim.beam(np.zeros((1, 3)), joint_q=stand[None], ball=np.array([5.0, 5.0, 0.042]))
+    for _ in range(10):  # a short stand (the getup tests' and pools' start, as before)
         sim.step(stand)
-    d = sim.d
-    mujoco.mj_forward(world.m, d)
-    ra, rd = int(sim.L.root_qadr.reshape(-1)[0]), int(sim.L.root_dadr.reshape(-1)[0])
-    fwd, left, _ = (np.asarray(a) for a in F.torso_axes(np.asarray(d.qpos[ra + 3:ra + 7])))
-    heading = np.array([fwd[0], fwd[1], 0.0]) / max(np.linalg.norm(fwd[:2]), 1e-9)
-    axis = np.array([-heading[1], heading[0], 0.0])  # the robot's left, horizontal
-    corners = _sole_corners(world)
-    along = corners @ heading
-    edge = corners[np.abs(along - (along.max() if face_down else along.min())) < 0.01]
-    pivot = edge.mean(axis=0)
-    pivot[2] = corners[:, 2].min()
-    w = (speed if face_down else -speed) * axis  # world frame
-    R = d.xmat[int(sim.L.torso_body.reshape(-1)[0])].reshape(3, 3)
-    d.qvel[:] = 0.0
-    d.qvel[rd:rd + 3] = np.cross(w, d.qpos[ra:ra + 3] - pivot)  # world-frame linear velocity
-    d.qvel[rd + 3:rd + 6] = R.T @ w  # body-frame angular velocity
-    mujoco.mj_forward(world.m, d)
+    q, v = tip_over(world, face_down, speed, stand_qpos=np.array(sim.d.qpos))
+    if sim.L.has_ball:  # ball out of the way
+        q[sim.L.ball_qadr:sim.L.ball_qadr + 3] = [5.0, 5.0, 0.042]
+    restart(world, q)
+    sim.d.qvel[:] = v
+    mujoco.mj_forward(world.m, sim.d)
+    sim._start()
+    rd = int(sim.L.root_dadr.reshape(-1)[0])
     for _ in range(int(max_time / CYCLE)):
         obs = sim.step(stand)
-        if F.fallen(np.asarray(obs.torso_quat)) and np.linalg.norm(d.qvel[rd:rd + 6]) < 0.3:
+        if F.fallen(np.asarray(obs.torso_quat)) and np.linalg.norm(sim.d.qvel[rd:rd + 6]) < 0.3:
             break
     sim.t = 0.0
 
 
+# ----------------------------------------------------------------------------------------
+# Task declarations: the replay takes its windows, noise-free starts and fitness from them
+# ----------------------------------------------------------------------------------------
+
+
+def task_config(task_id: str, **options):
+    """The resolved config of declared task ``task_id`` (``oll.tasks.configure``), e.g.
+    ``task_config("kick_fast_primitive", settle=1.0)``."""
+    from oll import tasks
+
+    import envs.tasks  # noqa: F401  (registers the declarations)
+
+    return tasks.configure(task_id, **options)
+
+
+def task_of_skill(skill_name: str, task: Optional[str] = None) -> str:
+    """The declared task that trains library skill ``skill_name`` (the first one whose
+    ``skill`` and block are the skill's own, e.g. kick_long_primitive for kick_long), or
+    ``task`` after checking that it trains that skill."""
+    from oll import tasks
+
+    import envs.tasks  # noqa: F401
+
+    decls = tasks.declarations()
+    mine = [n for n, d in decls.items() if getattr(d.config, "skill", None) == skill_name]
+    if task is not None:
+        if task not in mine:
+            raise KeyError(f"task {task!r} does not train {skill_name!r}; tasks: {mine}")
+        return task
+    own = [n for n in mine if getattr(decls[n].config, "block", "") in ("", skill_name)]
+    if not (own or mine):
+        raise KeyError(f"no declared task trains {skill_name!r}")
+    return (own or mine)[0]
+
+
+def _world_matches(world: World, cfg):
+    if world.body_type != cfg.body_type:
+        raise ValueError(f"world is body type {world.body_type}, task config "
+                         f"{cfg.body_type}")
+
+
+# ----------------------------------------------------------------------------------------
+# Getup task
+# ----------------------------------------------------------------------------------------
+
+
 def getup_metrics(tr: Trace, window: float = GETUP_WINDOW) -> dict:
-    a = tr.arrays()
-    t = a["t"] - a["t"][0] + CYCLE
-    st = np.asarray(F.standing(a["torso_quat"], a["torso_pos"][:, 2]))
-    inwin = t <= window + 1e-9
-    not_standing = float((~st[inwin]).sum() * CYCLE)
+    """The getup task's metrics (``measure.getup`` from the skill's trigger, fitness
+    ``fitness.getup``), plus replay-only facts of the whole trace after the trigger: when
+    the robot first stood, whether it stood at the trace's end (after any hold), whether it
+    went down again after first standing."""
+    from envs.tasks import common, fitness, measure
+
+    rec = record(tr, task_recorder(tr.world, with_ball=False))
+    start = common.trigger_time(rec)
+    mm = measure.getup(rec, start, window)
+    st = rec["standing"] & (rec["time"] > float(start) + 1e-6)
     first = int(np.argmax(st)) if st.any() else -1
-    i4 = int(np.searchsorted(t, window - 1e-9))
-    fell_after = bool(first >= 0 and (~st[first:]).any())
-    return dict(
-        time_not_standing=round(not_standing, 3),
-        time_to_stand=round(float(t[first]), 3) if first >= 0 else None,
-        standing_at_4s=bool(st[min(i4, len(st) - 1)]),
-        standing_at_end=bool(st[-1]),
-        fell_after_standing=fell_after,
-        fitness=-not_standing,
-        final_torso_z=round(float(a["torso_pos"][-1, 2]), 3),
+    out = {"fitness": _plain(fitness.getup(mm["time_not_standing"]))}
+    out.update({k: _plain(v) for k, v in mm.items()})
+    out.update(
+        standing_at_4s=out["standing_at_end"],  # older name of the task's standing_at_end
+        time_to_stand=round(float(rec["time"][first] - start), 3) if first >= 0 else None,
+        standing_after_hold=bool(rec["standing"][-1]),
+        fell_after_standing=bool(first >= 0 and (~rec["standing"][first:]).any()),
+        final_torso_z=round(float(tr.obs[-1].torso_pos[2]), 3),
     )
+    return out
+
+
+def tip_over(world: World, face_down: bool, speed: float, stand_qpos=None, yaw: float = 0.0):
+    """The getup task's pushed start without noise: the settled stand (heading ``yaw``)
+    tipping as one rigid body over its front (face down) or back sole edge at ``speed``
+    rad/s (``envs.tasks.starts.tipping_velocity`` on this world's kinematics). Leaves the
+    state in the world's data; returns (qpos, qvel)."""
+    import jax.numpy as jnp
+    import mujoco
+
+    from envs.tasks import common, kick, starts
+
+    sim, L = world.sim, world.sim.L
+    root, rdof = int(L.root_qadr.reshape(-1)[0]), int(L.root_dadr.reshape(-1)[0])
+    q = kick.settled_stand(world.m, world.body_type) if stand_qpos is None else stand_qpos
+    q = np.asarray(common.place_robot(jnp.asarray(q, jnp.float32), root, jnp.zeros(2),
+                                      jnp.float32(yaw)), np.float64)
+    mujoco.mj_resetData(world.m, sim.d)
+    sim.d.qpos[:] = q
+    mujoco.mj_kinematics(world.m, sim.d)
+    heading = yaw + (0.0 if face_down else math.pi)
+    cols = world._cache.get("colliders")
+    if cols is None:
+        cols = world._cache["colliders"] = starts.Colliders.of(world.m)
+    v = starts.tipping_velocity(cols, sim.d, root, rdof, jnp.zeros(world.m.nv),
+                                jnp.float32(heading), jnp.float32(speed))
+    return q, np.asarray(v, np.float64)
+
+
+def place_lying_start(world: World, face_down: bool, yaw: float = 0.0) -> np.ndarray:
+    """The getup task's placed-lying start without noise or tilt: lying face down / up in
+    ``lying_joint_pose``, lowest collider 2 mm above the floor (not settled: the trial
+    begins there)."""
+    import mujoco
+
+    from envs.tasks import starts
+
+    sim, L = world.sim, world.sim.L
+    mujoco.mj_resetData(world.m, sim.d)
+    if L.has_ball:  # ball out of the way
+        sim.d.qpos[L.ball_qadr:L.ball_qadr + 3] = [5.0, 5.0, 0.042]
+    F.place_lying(world.m, sim.d, int(L.root_qadr.reshape(-1)[0]), face_down,
+                  L.qadr.reshape(-1), lying_joint_pose(world.body_type), yaw=yaw,
+                  clearance=starts.LYING_CLEARANCE)
+    return np.array(sim.d.qpos)
 
 
 def run_getup(world: World, skill: CompiledSkill, theta=None, *, face_down: bool,
-              push: bool = False, hold: float = 3.0, yaw: float = 0.0) -> tuple:
+              push: bool = False, speed: float = 3.75, hold: float = 3.0,
+              task: Optional[str] = None) -> tuple:
+    """One trial of the getup task in MuJoCo C, noise-free: placed lying (or ``push``:
+    the settled stand tipped over at ``speed`` rad/s); the stand pose is held until the robot
+    is fallen, then the getup runs; measured over the task's window from that moment. The
+    rollout lasts the task's ``max_fall + window`` plus ``hold`` s."""
+    import mujoco
+
+    from envs.tasks import kick
+
+    task = task or ("getup_front_primitive" if face_down else "getup_back_primitive")
+    cfg = task_config(task, body_type=world.body_type)
+    _world_matches(world, cfg)
+    stand_q = kick.settled_stand(world.m, world.body_type)
+    ball_far = np.array([5.0, 5.0, 0.042])
     if push:
-        start_pushed(world, face_down)
+        q, v = tip_over(world, face_down, speed, stand_q)
     else:
-        start_lying(world, face_down, yaw=yaw)
-    n_skill = int(round(skill.duration(theta) / CYCLE))
-    total = int(round((GETUP_WINDOW + hold) / CYCLE))
-    tr = run_skill(world, skill, theta, skill_cycles=n_skill,
-                   hold_targets=stand_pose(world.body_type), hold_cycles=max(total - n_skill, 0))
-    return getup_metrics(tr), tr
+        q, v = place_lying_start(world, face_down), np.zeros(world.m.nv)
+    if world.sim.L.has_ball:
+        bq = int(world.sim.L.ball_qadr)
+        q = q.copy()
+        q[bq:bq + 3] = ball_far
+    restart(world, q)
+    world.sim.d.qvel[:] = v
+    mujoco.mj_forward(world.m, world.sim.d)
+    world.sim._start()
+    hold_q = stand_q[world.sim.L.qadr.reshape(-1)]
+    n = int(round((cfg.max_fall + cfg.window + hold) / CYCLE))
+    tr = replay(world, skill, theta, n_cycles=n, start_time=math.inf, hold=hold_q,
+                on_fall=True)
+    met = {"task": task, "start": "pushed" if push else "placed lying"}
+    if push:
+        met["push_speed"] = speed
+    met.update(getup_metrics(tr, cfg.window))
+    return met, tr
 
 
 # ----------------------------------------------------------------------------------------
@@ -260,55 +420,98 @@ def run_getup(world: World, skill: CompiledSkill, theta=None, *, face_down: bool
 # ----------------------------------------------------------------------------------------
 
 
-def start_behind_ball(world: World, skill: CompiledSkill, theta=None, ball_xy=(0.0, 0.0)):
-    """Beam the robot standing at the skill's ballpose from a ball (kick direction +x)."""
-    from .compiler import SkillTables  # noqa: F401
+def _kick_fitness(task_id: str):
+    """The declared kick task's fitness over ``measure.kick`` (``envs.tasks.kick``)."""
+    from envs.tasks import kick
 
-    off = skill.tables_numpy(theta)[1]
-    x, y, th = float(off[0]), float(off[1]), float(off[2])
-    stand = stand_pose(world.body_type)
-    ball = np.array([ball_xy[0], ball_xy[1], 0.042])
-    world.sim.beam(np.array([[ball_xy[0] + x, ball_xy[1] + y, th]]), joint_q=stand[None], ball=ball)
-    world.sim.t = 0.0
-    return stand
-
-
-def kick_metrics(tr: Trace, kick_start: float, ball0, radius: float = 0.042) -> dict:
-    a = tr.arrays()
-    b = a["ball_pos"]
-    t = a["t"]
-    moved = np.linalg.norm(b[:, :2] - np.asarray(ball0)[:2], axis=1)
-    # first contact: a robot-ball contact at a cycle end, or the ball starting to move
-    touch = (a["ball_touch"] | (moved > 0.003)) & (t > kick_start - 1e-9)
-    first = int(np.argmax(touch)) if touch.any() else -1
-    # in the air: from leaving the ground after the first touch to the first landing
-    air = 0.0
-    if first >= 0:
-        up = b[first:, 2] > radius + 0.01
-        if up.any():
-            i0 = first + int(np.argmax(up))
-            down = b[i0:, 2] <= radius + 0.005
-            i1 = i0 + (int(np.argmax(down)) if down.any() else len(down) - 1)
-            air = float(np.linalg.norm(b[i1, :2] - b[first, :2]))
-    fell = bool(np.asarray(F.fallen(a["torso_quat"], a["torso_pos"][:, 2]))[t > kick_start].any())
-    return dict(
-        ball_forward=round(float(b[-1, 0] - ball0[0]), 3),
-        ball_sideways=round(float(b[-1, 1] - ball0[1]), 3),
-        ball_distance=round(float(moved[-1]), 3),
-        ball_in_air=round(air, 3),
-        ball_max_height=round(float(b[:, 2].max() - radius), 3),
-        kick_time=round(float(t[first] - kick_start), 3) if first >= 0 else None,
-        touched=first >= 0,
-        fell=fell,
-    )
+    table = getattr(kick, "FITNESS", None) or {
+        "kickoff_touch_primitive": kick.touch_fitness,
+        "kickoff_kick_primitive": kick.kickoff_fitness,
+        "kick_fast_primitive": kick.fast_fitness, "kick_long_primitive": kick.long_fitness,
+        "kick_high_primitive": kick.high_fitness, "kick_low_primitive": kick.low_fitness}
+    return table[task_id]
 
 
-def run_kick(world: World, skill: CompiledSkill, theta=None, *, settle: float = 1.0,
-             after: float = 5.0) -> tuple:
-    stand = start_behind_ball(world, skill, theta)
-    ball0 = np.array(world.sim.obs.ball_pos)
-    n_skill = int(round(skill.duration(theta) / CYCLE))
-    tr = run_skill(world, skill, theta, settle_targets=stand,
-                   settle_cycles=int(round(settle / CYCLE)), skill_cycles=n_skill,
-                   hold_targets=stand, hold_cycles=int(round(after / CYCLE)))
-    return kick_metrics(tr, settle, ball0), tr
+def start_kick(world: World, skill: CompiledSkill, theta, cfg, push_clear: bool = True,
+               stand_qpos=None) -> np.ndarray:
+    """The kick task's start without noise (``envs.tasks.starts.behind_ball`` with zero
+    noise, on this world's kinematics): the settled stand moved rigidly (float32, as the
+    task) to the skill's ball offset from ``cfg.ball``, the ball at rest on its spot, then
+    (``push_clear``) moved straight back from the ball by the least distance that leaves
+    ``cfg.clearance`` between the ball and every robot collider. ``push_clear=False`` keeps
+    the nominal placement (which may touch or overlap the ball). Returns q0."""
+    import jax.numpy as jnp
+    import mujoco
+
+    from envs.tasks import common, kick, starts
+
+    sim, L = world.sim, world.sim.L
+    root, bq = int(L.root_qadr.reshape(-1)[0]), int(L.ball_qadr)
+    q = kick.settled_stand(world.m, world.body_type) if stand_qpos is None else stand_qpos
+    th = jnp.asarray(skill.defaults if theta is None else theta, jnp.float32)
+    off = jnp.asarray(skill.ball_offset(th), jnp.float32)
+    off = jnp.concatenate([off, jnp.zeros(3 - off.shape[0])]) if off.shape[0] < 3 else off
+    ball0 = jnp.array([cfg.ball[0], cfg.ball[1], 0.042], jnp.float32)
+    qj = common.place_robot(jnp.asarray(q, jnp.float32), root, ball0[:2] + off[:2], off[2])
+    qj = qj.at[bq:bq + 3].set(ball0).at[bq + 3:bq + 7].set(jnp.array([1.0, 0, 0, 0]))
+    q = np.asarray(qj, np.float64)
+    if push_clear:
+        mujoco.mj_resetData(world.m, sim.d)
+        sim.d.qpos[:] = q
+        mujoco.mj_kinematics(world.m, sim.d)
+        away = q[root:root + 2] - np.asarray(ball0[:2])
+        n = np.linalg.norm(away)
+        direction = away / n if n > 1e-3 else -np.array([np.cos(off[2]), np.sin(off[2])])
+        gap = common.BallGap.of(world.m)
+        step = starts.push_clear(gap, np.array(sim.d.geom_xpos), np.array(sim.d.geom_xmat),
+                                 ball0, jnp.asarray(direction, jnp.float32), cfg.clearance)
+        q[root:root + 2] += float(step) * direction
+    return restart(world, q)
+
+
+def kick_metrics(tr: Trace, task_id: str, ball0, n_cycles: Optional[int] = None) -> dict:
+    """The kick task's fitness and ``measure.kick`` metrics of a trace (its first
+    ``n_cycles`` cycles: the task's window), plus the replay-only final sideways offset."""
+    import jax.numpy as jnp
+
+    from envs.tasks import measure
+
+    rec = record(tr, task_recorder(tr.world, with_ball=True))
+    if n_cycles is not None:
+        rec = {k: v[:n_cycles] for k, v in rec.items()}
+    mm = measure.kick(rec, jnp.asarray(ball0, jnp.float32), tr.start_time)
+    out = {"fitness": _plain(_kick_fitness(task_id)(mm))}
+    out.update({k: _plain(v) for k, v in mm.items()})
+    out["ball_sideways_final"] = _plain(rec["ball"][-1, 1] - float(ball0[1]))  # replay only
+    return out
+
+
+def run_kick(world: World, skill: CompiledSkill, theta=None, *, settle: Optional[float] = None,
+             seconds: Optional[float] = None, task: Optional[str] = None,
+             skill_name: Optional[str] = None, push_clear: bool = True) -> tuple:
+    """One trial of the skill's kick task in MuJoCo C: the task's start without noise,
+    ``settle`` s of holding, the skill, measured over ``seconds`` s from the skill's start
+    (both default to the task's). ``skill_name``: the library name (default from the
+    skill); ``push_clear=False``: the nominal start, even if it touches the ball."""
+    name = skill_name or _library_name(skill)
+    task_id = task_of_skill(name, task)
+    over = {k: v for k, v in (("settle", settle), ("seconds", seconds)) if v is not None}
+    cfg = task_config(task_id, body_type=world.body_type, **over)
+    _world_matches(world, cfg)
+    q0 = start_kick(world, skill, theta, cfg, push_clear=push_clear)
+    n = int(round((cfg.settle + cfg.seconds) / CYCLE))
+    tr = replay(world, skill, theta, n_cycles=n, start_time=cfg.settle, q0=q0)
+    met = dict(task=task_id, settle=cfg.settle, seconds=cfg.seconds,
+               start="pushed clear" if push_clear else "nominal")
+    met.update(kick_metrics(tr, task_id, (cfg.ball[0], cfg.ball[1], 0.042)))
+    return met, tr
+
+
+def _library_name(skill: CompiledSkill) -> str:
+    """Library file name of a compiled skill (KICK_FAST_LEFT -> kick_fast)."""
+    from . import LIBRARY_SKILLS
+
+    for lib, names in LIBRARY_SKILLS.items():
+        if skill.name in names:
+            return lib
+    raise KeyError(f"skill {skill.name!r} is not a library skill; pass skill_name=")
