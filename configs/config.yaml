@@ -9,6 +9,7 @@ defaults:
   - optimizer: cma_es
   - _self_
   - preset: paper          # after _self_ so a preset's budget wins over the nulls below
+  - override hydra/job_logging: stdout   # no train.log in the run folder (identity first)
 
 variant: null            # an entry of the curriculum's `variants:` (alternative masks)
 layers: null             # train only these layers (default: all, in dependency order)
@@ -33,13 +34,14 @@ budget:                  # override every layer's budget (null keeps the curricu
 run_dir: ${hydra:runtime.output_dir}
 
 hydra:
+  output_subdir: null    # no .hydra/ in the run folder: config_resolved.yaml is the record
   job:
     chdir: false
     config:
       override_dirname:
         exclude_keys: [progress, tensorboard, checkpoint_every, resume, run_dir]
   run:
-    dir: runs/${curriculum.name}/${hydra.job.override_dirname}
+    dir: runs/${oc.select:curriculum.name,unnamed}/${hydra.job.override_dirname}
   sweep:
-    dir: multirun/${curriculum.name}
+    dir: multirun/${oc.select:curriculum.name,unnamed}
     subdir: ${hydra.job.override_dirname}
