@@ -1,24 +1,45 @@
-"""Task registry: a layer names its training task by id; factories build it on demand.
+"""Task registry: a layer names its training task by id; declarations build it on demand.
 
 A task is anything with ``evaluate(theta, key) -> (fitness, metrics)`` for ONE full parameter
 vector (all scenarios of one candidate inside, averaged), pure and jittable, so the optimiser
 can ``vmap`` it over the population. Robot tasks live in ``envs.tasks`` and register
 themselves when that package is imported; ``make`` imports it the first time an unknown id
 is asked for.
+
+Two ways to register (the registry stays robot-free):
+
+- ``declare(name, default_config, build, failure=...)``: the task is ONE declaration, a frozen
+  dataclass of typed defaults (its time window, noise, start distribution, physics, ...) and
+  ``build(curriculum, layer, config) -> Task``. A layer's ``task_options`` replace fields of
+  the defaults: an unknown field, or a value of the wrong type, is a :class:`TaskOptionError`
+  naming the task and its fields. ``resolved_config`` gives the resolved config (defaults
+  included) as a flat, JSON-able dict without building anything, for a run's identity.
+  ``failure`` is the fitness of a failed trial, which a policy that does nothing must score
+  (``tests/test_task_null_policy.py`` checks every declared task).
+- ``register(name)`` on a plain factory ``make(curriculum, layer, **options)`` (the analytic
+  benchmark); its options are checked against the factory's signature.
 """
 from __future__ import annotations
 
 import dataclasses
 import importlib
+import inspect
+import typing
+from collections.abc import Mapping
 from typing import Any, Callable
 
 _FACTORIES: dict[str, Callable] = {}
+_DECLS: dict[str, "TaskDecl"] = {}
 _BLOCK_PROVIDERS: list[Callable] = []
 _DEFAULTS: dict[str, Callable[[], dict]] = {}
 
 
 class TaskError(LookupError):
     """Unknown or unavailable task."""
+
+
+class TaskOptionError(TaskError, ValueError):
+    """A task option the task does not have, or of the wrong type."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -29,11 +50,33 @@ class Task:
     info: dict = dataclasses.field(default_factory=dict)
 
 
+@dataclasses.dataclass(frozen=True)
+class TaskDecl:
+    """A declared task: typed defaults, the builder, and the fitness of a failed trial."""
+
+    name: str
+    config: Any  # a frozen dataclass instance: the defaults
+    build: Callable  # (curriculum, layer, config) -> Task
+    failure: float | None = None
+
+
+def declare(name: str, config, build: Callable, failure: float | None = None) -> TaskDecl:
+    """Register task ``name``: ``config`` (frozen dataclass of defaults) and ``build``."""
+    if not dataclasses.is_dataclass(config) or isinstance(config, type):
+        raise TypeError(f"task {name!r}: config must be a dataclass instance")
+    decl = TaskDecl(name, config, build, failure)
+    old = _DECLS.get(name)
+    if (old is not None and old.build is not build) or name in _FACTORIES:
+        raise TaskError(f"task {name!r} registered twice")
+    _DECLS[name] = decl
+    return decl
+
+
 def register(name: str):
     """Decorator: ``@register("walk_goto_target") def make(curriculum, layer, **options)``."""
 
     def deco(factory):
-        if name in _FACTORIES and _FACTORIES[name] is not factory:
+        if (name in _FACTORIES and _FACTORIES[name] is not factory) or name in _DECLS:
             raise TaskError(f"task {name!r} registered twice")
         _FACTORIES[name] = factory
         return factory
@@ -78,7 +121,20 @@ def provided_blocks(names, **options) -> dict:
 
 def available() -> list[str]:
     _import_providers()
-    return sorted(_FACTORIES)
+    return sorted(set(_FACTORIES) | set(_DECLS))
+
+
+def declaration(name: str) -> TaskDecl:
+    """The declaration of task ``name`` (``TaskError`` if it has none)."""
+    _lookup(name)
+    if name not in _DECLS:
+        raise TaskError(f"task {name!r} is a plain factory, not a declaration")
+    return _DECLS[name]
+
+
+def declarations() -> dict[str, TaskDecl]:
+    _import_providers()
+    return dict(sorted(_DECLS.items()))
 
 
 def _import_providers():
@@ -90,17 +146,136 @@ def _import_providers():
                 raise
 
 
-def make(name: str, curriculum: Any, layer: Any, **options) -> Task:
-    """Build the task a layer names; unknown ids raise with the list of known ones."""
-    if name not in _FACTORIES:
+def _lookup(name, layer=None):
+    if name not in _FACTORIES and name not in _DECLS:
         _import_providers()
-    if name not in _FACTORIES:
-        raise TaskError(f"task {name!r} (layer {getattr(layer, 'name', '?')!r}) is not "
-                        f"implemented; available tasks: {sorted(_FACTORIES)}")
+    if name not in _FACTORIES and name not in _DECLS:
+        where = f" (layer {getattr(layer, 'name', '?')!r})" if layer is not None else ""
+        raise TaskError(f"task {name!r}{where} is not implemented; available tasks: "
+                        f"{available()}")
+
+
+def _where(name, layer):
+    return f"task {name!r}" + (f" (layer {layer.name!r})" if getattr(layer, "name", None)
+                               else "")
+
+
+def configure(name: str, layer=None, **options):
+    """The resolved config of declared task ``name``: its defaults with ``options`` replaced
+    (types checked and coerced, e.g. ``seconds: 3`` -> 3.0), then the config's own
+    ``resolve()`` (if it has one: derived defaults such as the full physics options)."""
+    decl = declaration(name)
+    cfg = decl.config
+    hints = typing.get_type_hints(type(cfg))
+    known = [f.name for f in dataclasses.fields(cfg)]
+    unknown = sorted(set(options) - set(known))
+    if unknown:
+        raise TaskOptionError(f"{_where(name, layer)}: unknown task option(s) {unknown}; "
+                              f"known options: {known} (check task_options)")
+    values = {k: _coerce(name, layer, k, hints.get(k, Any), v) for k, v in options.items()}
+    cfg = dataclasses.replace(cfg, **values)
+    if hasattr(cfg, "resolve"):
+        try:
+            cfg = cfg.resolve()
+        except (ValueError, TypeError, KeyError) as e:
+            raise TaskOptionError(f"{_where(name, layer)}: {e}") from e
+    return cfg
+
+
+def _coerce(name, layer, field, typ, v):
+    """``v`` as the field's declared type (float, int, bool, str, tuple, dict)."""
+    origin = typing.get_origin(typ) or typ
+    if origin is typing.Union or type(typ).__name__ == "UnionType":
+        return v  # optional / union fields are the config's own business (resolve())
+    ok = True
+    if typ is float:
+        ok = isinstance(v, (int, float)) and not isinstance(v, bool)
+        v = float(v) if ok else v
+    elif typ is int:
+        ok = (isinstance(v, int) and not isinstance(v, bool)) or (
+            isinstance(v, float) and v.is_integer())
+        v = int(v) if ok else v
+    elif typ is bool:
+        ok = isinstance(v, bool)
+    elif typ is str:
+        ok = isinstance(v, str)
+    elif origin is tuple:
+        ok = isinstance(v, (list, tuple))
+        args = typing.get_args(typ)
+        if ok and args and args[-1] is not Ellipsis and len(args) != len(v):
+            ok = False
+        if ok:
+            el = [args[0]] * len(v) if len(args) == 2 and args[1] is Ellipsis else list(args)
+            v = tuple(_coerce(name, layer, field, t, x) if t is not Any else x
+                      for t, x in zip(el or [Any] * len(v), v))
+    elif origin in (dict, Mapping):
+        ok = isinstance(v, Mapping)
+        v = dict(v) if ok else v
+    if not ok:
+        raise TaskOptionError(f"{_where(name, layer)}: task option {field!r} must be "
+                              f"{getattr(typ, '__name__', typ)}, got {v!r}")
+    return v
+
+
+def resolved_config(task_id: str, **options) -> dict:
+    """The task's resolved config as a flat, JSON-able dict (defaults included; nested
+    mappings flattened to dotted keys such as ``physics.iterations``), cheap: nothing is
+    built. For a checkpoint identity: a changed default shows as a changed key. A plain
+    factory task (no declaration) gives its explicit options only."""
+    _lookup(task_id)
+    if task_id in _DECLS:
+        cfg = configure(task_id, **options)
+        tree = {f.name: getattr(cfg, f.name) for f in dataclasses.fields(cfg)}
+    else:
+        _bind(task_id, None, options)
+        tree = dict(options)
+    return _flat(tree)
+
+
+def _flat(tree: Mapping, prefix: str = "") -> dict:
+    out = {}
+    for k, v in sorted(tree.items()):
+        key = f"{prefix}{k}"
+        if isinstance(v, Mapping):
+            out.update(_flat(v, key + "."))
+        else:
+            out[key] = _jsonable(v)
+    return out
+
+
+def _jsonable(v):
+    if isinstance(v, (list, tuple)):
+        return [_jsonable(x) for x in v]
+    if v is None or isinstance(v, (bool, int, float, str)):
+        return v
+    return str(getattr(v, "name", v))  # e.g. a CompiledSkill given directly: its name
+
+
+def _bind(name, layer, options):
+    sig = inspect.signature(_FACTORIES[name])
+    params = list(sig.parameters.values())[2:]
+    known = [p.name for p in params if p.kind not in (p.VAR_KEYWORD, p.VAR_POSITIONAL)]
+    unknown = sorted(set(options) - set(known))
+    if any(p.kind == p.VAR_KEYWORD for p in params):
+        unknown = []
     try:
-        return _FACTORIES[name](curriculum, layer, **options)
-    except TypeError as e:  # a task_options key the task does not take
-        if "unexpected keyword" not in str(e):
-            raise
-        raise TaskError(f"task {name!r} (layer {getattr(layer, 'name', '?')!r}): {e}; "
-                        "check task_options") from e
+        if unknown:
+            raise TypeError(f"unknown task option(s) {unknown}")
+        sig.bind(None, None, **options)
+    except TypeError as e:
+        raise TaskOptionError(f"{_where(name, layer)}: {e}; known options: {known} "
+                              "(check task_options)") from None
+
+
+def make(name: str, curriculum: Any, layer: Any, **options) -> Task:
+    """Build the task a layer names; unknown ids raise with the list of known ones, unknown
+    options with the task's known options."""
+    _lookup(name, layer)
+    if name in _DECLS:
+        cfg = configure(name, layer, **options)
+        task = _DECLS[name].build(curriculum, layer, cfg)
+        info = dict(task.info)
+        info.setdefault("config", resolved_config(name, **options))
+        return dataclasses.replace(task, info=info)
+    _bind(name, layer, options)
+    return _FACTORIES[name](curriculum, layer, **options)
