@@ -1,12 +1,21 @@
 """Appendix A fitness functions and the trial measurements they read, on constructed
-trajectories: every failure branch (fall, miss, double touch, over the bar, out of goal)."""
+trajectories: every failure branch (fall, miss, double touch, over the bar, out of goal, a
+start touching the ball), the kick time, the goal-line clip, the touch task's path length,
+the high kick's forward-only flight, and the getup window."""
 import jax.numpy as jnp
 import numpy as np
 import pytest
 
 from envs.rollout import CYCLE
 from envs.tasks import fitness as F, measure
-from envs.tasks.skill_tasks import kick_fitness
+from envs.tasks import kick as K
+
+FITNESS = {"touch": K.touch_fitness, "kickoff": K.kickoff_fitness, "fast": K.fast_fitness,
+           "long": K.long_fitness, "high": K.high_fitness, "low": K.low_fitness}
+
+
+def kick_fitness(kind, m):
+    return FITNESS[kind](m)
 
 T = 150  # 3 s of cycles
 SKILL_START = 0.2
@@ -84,14 +93,16 @@ def test_touch_task_branches():
 def test_high_low_and_kickoff_branches():
     lob = measured(*kick_path(6.0, height=1.5))
     assert float(lob["dist_in_air"]) > 1.0 and bool(lob["above_goal"])
-    assert float(kick_fitness("high", lob)) == pytest.approx(float(lob["dist_in_air"]))
+    assert float(lob["dist_in_air_forward"]) == pytest.approx(float(lob["dist_in_air"]), 1e-5)
+    assert float(kick_fitness("high", lob)) == pytest.approx(float(lob["dist_in_air_forward"]))
     assert float(kick_fitness("low", lob)) == -1.0  # over the goal's height
     low = measured(*kick_path(6.0, height=0.2))
     assert not bool(low["above_goal"]) and float(kick_fitness("low", low)) == pytest.approx(6.0)
     assert float(low["dist_in_air"]) == 0.0  # never above the opponents' height
     goal = measured(*kick_path(15.5, height=0.6))
     assert bool(goal["in_goal"])
-    want = 100 + 15.5 + 2 * float(goal["dist_in_air"])
+    assert float(goal["dist_forward"]) == pytest.approx(15.042, abs=1e-4)  # stops at the line
+    want = 100 + 15.042 + 2 * float(goal["dist_in_air"])
     assert float(kick_fitness("kickoff", goal)) == pytest.approx(want, rel=1e-5)
     wide = measured(*kick_path(15.5, height=0.6, lateral=3.0))
     assert not bool(wide["in_goal"]) and float(kick_fitness("kickoff", wide)) == 0.0
@@ -100,6 +111,75 @@ def test_high_low_and_kickoff_branches():
     ball[:, 2] = np.where(s < 1, 0.042 + 1.5 * s, 0.042)  # 1.5 m up at the line, then drops
     over = measured(ball, gap)  # crosses the line above the bar, lands inside the goal
     assert not bool(over["in_goal"]) and float(kick_fitness("kickoff", over)) == 0.0
+
+
+def test_a_start_touching_the_ball_is_a_failure_for_every_kick():
+    ball, gap = kick_path(3.0, hit_cycle=20)
+    for first in (5, 9):  # 0.1 s and 0.2 s (= the skill's start): gap below the clearance
+        g = gap.copy()
+        g[first - 1] = 0.008
+        m = measured(ball, g)
+        assert bool(m["contact_at_start"]) and not bool(m["kicked"]), first
+        for kind in FITNESS:
+            assert float(kick_fitness(kind, m)) == -1.0, (kind, first)
+    g = gap.copy()
+    g[10] = 0.008  # 0.22 s: after the skill started, a normal (near) contact
+    assert not bool(measured(ball, g)["contact_at_start"])
+
+
+def test_kick_time_runs_from_the_skill_start_to_the_first_touch():
+    ball, gap = kick_path(3.0, hit_cycle=40)
+    ball[15:40] += np.linspace(0, 0.05, 25)[:, None] * [1, 0, 0]  # ball creeps before the hit
+    m = measured(ball, gap)
+    assert float(m["kick_time"]) == pytest.approx(0.6, abs=1e-5)  # touch at 0.8 s
+
+
+def test_a_ball_past_the_goal_line_stops_counting():
+    ball, gap = kick_path(25.0, height=0.3)
+    m = measured(ball, gap)
+    assert bool(m["in_goal"]) and float(m["dist_forward"]) == pytest.approx(15.042, abs=1e-4)
+    assert float(m["ball_path"]) == pytest.approx(15.042, abs=1e-3)
+    assert float(kick_fitness("long", m)) == pytest.approx(15.042, abs=1e-3)
+
+
+def test_touch_scores_the_path_length_not_the_displacement():
+    ball, gap = kick_path(0.3)
+    ball[80:] = ball[79] - np.clip((np.arange(T - 80) / 20.0), 0, 1)[:, None] * [0.3, 0, 0]
+    m = measured(ball, gap)  # out 0.3 m and back: displacement 0, path 0.6 m
+    assert float(m["ball_travel"]) < 0.01
+    assert float(kick_fitness("touch", m)) == pytest.approx(10 - 0.6, abs=1e-3)
+
+
+def test_high_kick_counts_only_forward_flight():
+    side = measured(*kick_path(0.5, height=1.5, lateral=6.0))  # a lob mostly sideways
+    assert float(side["dist_in_air"]) > 1.5
+    assert float(side["dist_in_air_forward"]) < 0.1 * float(side["dist_in_air"])
+    back = measured(*kick_path(-0.2, height=1.5, lateral=0.0))
+    assert float(back["dist_in_air_forward"]) == 0.0
+
+
+def test_getup_window_opens_at_the_fall():
+    t = (np.arange(250) + 1) * CYCLE
+    standing = t > 1.5  # up 1.5 s into the trial
+    rec = {"time": jnp.asarray(t), "standing": jnp.asarray(standing)}
+    m = measure.getup(rec, 0.5)  # fell at 0.5 s: 1.0 s not standing of the next 4 s
+    assert float(m["time_not_standing"]) == pytest.approx(1.0, abs=1e-5)
+    assert bool(m["standing_at_end"]) and bool(m["fell"])
+    late = measure.getup(rec, 2.0)  # window (2, 6] runs past the record (5 s): 1 s missing
+    assert float(late["time_not_standing"]) == pytest.approx(1.0, abs=1e-5)
+    assert not bool(late["standing_at_end"])
+    never = measure.getup(rec, -1.0)
+    assert float(never["time_not_standing"]) == 4.0 and not bool(never["fell"])
+    assert float(F.getup(never["time_not_standing"])) == -4.0
+
+
+def test_measurements_take_numpy_records():
+    """The MuJoCo C replays pass plain numpy trajectories."""
+    ball, gap = kick_path(3.0)
+    rec = {"ball": ball, "ball_gap": gap, "ball_vel": np.gradient(ball, CYCLE, axis=0),
+           "fallen": np.zeros(T, bool)}
+    m = measure.kick(rec, np.array([0.0, 0.0, 0.042]), SKILL_START)
+    assert bool(m["kicked"]) and float(m["dist_forward"]) == pytest.approx(3.0, abs=1e-4)
 
 
 def test_kickoff_behavior_needs_the_first_touch():

@@ -1,7 +1,7 @@
 """The Appendix A tasks on batched MJX with the hand-written library skills (CPU).
 
-One compiled evaluator per task: the default suite runs the fast kick (a hit and a miss in
-one population); the other tasks are `slow`."""
+The default suite's MJX check of every task is tests/test_task_null_policy.py (one compile
+per task); the tests here that compile a rollout are `slow`."""
 import jax
 import jax.numpy as jnp
 import numpy as np
@@ -55,6 +55,7 @@ def test_task_physics_options_reach_the_model():
         tasks.make(layer.task, cur, layer, physics={"dt": 0.01})
 
 
+@pytest.mark.slow
 def test_fast_kick_hits_and_a_far_start_misses():
     cur = curriculum()
     reg = cur.registry
@@ -90,6 +91,7 @@ def test_getup_tasks_score_time_not_standing(layer):
 def test_unknown_task_option_is_a_clear_error():
     cur = curriculum()
     layer = cur.layers["GetUp_Front_Primitive"]
-    with pytest.raises(tasks.TaskError, match="GetUp_Front_Primitive.*unexpected keyword.*"
-                                              "task_options"):
+    with pytest.raises(tasks.TaskError, match="getup_front_primitive.*GetUp_Front_Primitive.*"
+                                              "unknown task option.*'phyiscs'.*known options.*"
+                                              "'physics'.*task_options"):
         tasks.make(layer.task, cur, layer, phyiscs={"iterations": 1})

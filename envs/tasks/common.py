@@ -1,11 +1,12 @@
-"""Shared machinery of the skill training tasks: one MJX world per task, start-state pools,
-a skill policy, per-cycle recording and the batched evaluation over scenarios.
+"""Shared machinery of the skill training tasks: one MJX world per task and physics, the
+skill policy (hold, trigger, skill; a null-policy switch), per-cycle recording and the
+batched evaluation over scenarios.
 
-A task's ``evaluate(theta, key)`` (one candidate, all its scenarios) is pure and jittable:
-it reads the skill's parameters from ``theta`` through the registry, samples ``n_scenarios``
-start states from ``key`` (server-like beam noise around pre-settled poses), runs every
-scenario as one ``rollout_world`` under ``vmap``, and averages the per-scenario fitness. The
-optimiser vmaps it over the population, so a generation is one vmap(vmap(scan)) program.
+A task's ``evaluate(theta, key[, run])`` (one candidate, all its scenarios) is pure and
+jittable: it reads the skill's parameters from ``theta`` through the registry, samples
+``n_scenarios`` start states from ``key`` (``envs.tasks.starts``), runs every scenario as one
+``rollout_world`` under ``vmap``, and averages the per-scenario fitness. The optimiser vmaps
+it over the population, so a generation is one vmap(vmap(scan)) program.
 """
 from __future__ import annotations
 
@@ -20,7 +21,7 @@ import mujoco
 import numpy as np
 from flax import struct
 
-from envs.rollout import JointCommand, init_state, rollout_world, substeps
+from envs.rollout import CYCLE, JointCommand, init_state, rollout_world, substeps
 from envs.skills import engine
 
 BEAM_XY_NOISE = 0.05  # m, the server's beam noise (since 2015)
@@ -33,15 +34,15 @@ def world(body_type: int = 0, n_robots: int = 1, with_ball: bool = True, physics
     ``physics``: overrides of ``envs.nao.model.BuildOptions`` (e.g. ``{"iterations": 1}``, the
     speed/accuracy choices of docs/benchmarks.md), given to a task as
     ``task_options.physics``; an unknown option raises ``ValueError`` naming the known ones.
+    A resolved (complete) option dict builds the same model as its overrides alone.
     """
     from envs.nao.model import BuildOptions
+    from envs.tasks.base import resolve_physics
 
-    physics = dict(physics or {})
-    known = {f.name for f in dataclasses.fields(BuildOptions)}
-    unknown = sorted(set(physics) - known)
-    if unknown:
-        raise ValueError(f"unknown physics option(s) {unknown}; known: {sorted(known)}")
-    return _world(body_type, n_robots, with_ball, tuple(sorted(physics.items())))
+    full = resolve_physics(physics)
+    default = dataclasses.asdict(BuildOptions())
+    over = {k: v for k, v in full.items() if v != default[k]}
+    return _world(body_type, n_robots, with_ball, tuple(sorted(over.items())))
 
 
 @functools.cache
@@ -82,21 +83,78 @@ def place_robot(qpos, root_qadr: int, xy, yaw):
     return qpos.at[root_qadr:root_qadr + 3].set(new_p).at[root_qadr + 3:root_qadr + 7].set(q)
 
 
+FALL_SMOOTHING = 0.9  # the release's fall detector: accel_s <- K accel_s + (1 - K) accel
+STAND_ACCEL = (0.0, 0.0, 9.81)  # what the smoothed accelerometer reads standing
+
+
+def fall_detected(accel_s):
+    """The release's fall rule on the smoothed accelerometer (torso frame, MuJoCo axes: x
+    forward, y left): face down x < -7.5, on the back x > 6.5, on a side |y| > 6.5 m/s^2."""
+    return (accel_s[..., 0] < -7.5) | (accel_s[..., 0] > 6.5) | (jnp.abs(accel_s[..., 1]) > 6.5)
+
+
 @struct.dataclass
 class SkillPolicyState:
+    """A trial's policy: hold ``hold`` until the skill's trigger, then run the skill.
+
+    Kicks: the skill starts at the first cycle whose start time is at or after
+    ``start_time``. Getups (``on_fall``): the agent detects the fall as the release's agent
+    does, on its accelerometer smoothed with ``FALL_SMOOTHING`` (``accel``, starting at the
+    standing reading) passing :func:`fall_detected`'s thresholds (about 0.28 s after a robot
+    lands flat); that opens the scoring window (``detected``). The skill then starts at the
+    first cycle the torso turns slower than ``still_rate`` rad/s, or ``max_wait`` s after the
+    detection, from the joint angles of that moment. ``run`` False is the null policy: the
+    detection still happens, but the hold pose is commanded throughout."""
+
     skill: engine.SkillState
-    start_time: jax.Array  # s: the skill starts here; before it the hold pose is commanded
+    start_time: jax.Array  # s
     hold: jax.Array  # (H,) rad
+    on_fall: jax.Array = False
+    started: jax.Array = False
+    run: jax.Array = True
+    accel: jax.Array = STAND_ACCEL  # (3,) smoothed accelerometer, m/s^2
+    detected: jax.Array = False
+    detect_time: jax.Array = -1.0  # s
+    still_rate: jax.Array = 0.5  # rad/s
+    max_wait: jax.Array = 1.0  # s
+
+
+def policy_state(skill, start_time, hold, on_fall=False, still_rate=0.5, max_wait=1.0):
+    """A fresh :class:`SkillPolicyState` (every leaf an array, as ``lax.scan`` needs)."""
+    f = jnp.float32
+    return SkillPolicyState(skill, f(start_time), hold, jnp.bool_(on_fall), jnp.bool_(False),
+                            jnp.bool_(True), jnp.asarray(STAND_ACCEL, f), jnp.bool_(False),
+                            f(-1.0), f(still_rate), f(max_wait))
+
+
+def restart(st: engine.SkillState, q) -> engine.SkillState:
+    """The skill state ``st`` (tables from its parameters) started afresh from angles ``q``."""
+    t, s = engine._apply(q, jnp.ones_like(q), st.abs_mask[0], st.values[0], st.scale_mask[0],
+                         st.scale_values[0], st.lo, st.hi)
+    return st._replace(keyframe=jnp.int32(0), elapsed=jnp.float32(0.0), done=jnp.bool_(False),
+                       targets=t, scales=s)
 
 
 def skill_policy(params, obs, ps: SkillPolicyState):
-    """Hold a pose until ``start_time``, then run the keyframe skill (pure; vmap-safe)."""
-    started = obs.time >= ps.start_time - 1e-6
-    st, targets, scales = engine.step(ps.skill)
-    st = jax.tree.map(lambda new, old: jnp.where(started, new, old), st, ps.skill)
-    targets = jnp.where(started, targets, ps.hold)
-    scales = jnp.where(started, scales, jnp.ones_like(scales))
-    return JointCommand(targets, scales), ps.replace(skill=st)
+    """Hold a pose until the trigger, then run the keyframe skill (pure; vmap-safe)."""
+    accel = FALL_SMOOTHING * ps.accel + (1.0 - FALL_SMOOTHING) * obs.accel.reshape(3)
+    new_fall = ps.on_fall & ~ps.detected & fall_detected(accel)
+    detected = ps.detected | new_fall
+    detect_time = jnp.where(new_fall, obs.time, ps.detect_time)
+    still = jnp.linalg.norm(obs.gyro.reshape(3)) < ps.still_rate
+    trigger = (obs.time >= ps.start_time - 1e-6) | (
+        detected & (still | (obs.time - detect_time >= ps.max_wait - 1e-6)))
+    begin = trigger & ~ps.started
+    skill = jax.tree.map(lambda a, b: jnp.where(begin, a, b), restart(ps.skill, obs.q), ps.skill)
+    started = ps.started | trigger
+    active = started & ps.run
+    st, targets, scales = engine.step(skill)
+    st = jax.tree.map(lambda new, old: jnp.where(active, new, old), st, skill)
+    targets = jnp.where(active, targets, ps.hold)
+    scales = jnp.where(active, scales, jnp.ones_like(scales))
+    return JointCommand(targets, scales), ps.replace(skill=st, started=started, accel=accel,
+                                                     detected=detected,
+                                                     detect_time=detect_time)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -138,17 +196,23 @@ class BallGap:
 
 @dataclasses.dataclass(frozen=True)
 class Recorder:
-    """What a task records every cycle (kept small: scalars and the ball's position)."""
+    """What a task records every cycle: the record keys of ``envs.tasks.measure`` (kept
+    small: scalars and the ball's position), plus ``started`` (the skill runs)
+    and ``detected`` (a getup's fall detection)."""
 
     ball_gap: BallGap | None
     ball_qadr: int
 
     def __call__(self, s):
+        from envs.nao.obs import fallen
         from envs.skills.fall import standing
 
         o = s.obs
         rec = {"standing": standing(o.torso_quat, o.torso_pos[..., 2]),
-               "fallen": _fallen(o), "time": s.time}
+               "fallen": fallen(o), "time": s.time}
+        if isinstance(s.policy_state, SkillPolicyState):
+            rec["started"] = jnp.asarray(s.policy_state.started, bool)
+            rec["detected"] = jnp.asarray(s.policy_state.detected, bool)
         if self.ball_qadr >= 0:
             rec["ball"] = o.ball_pos
             rec["ball_vel"] = o.ball_vel
@@ -157,10 +221,11 @@ class Recorder:
         return rec
 
 
-def _fallen(o):
-    from envs.nao.obs import fallen
-
-    return fallen(o)
+def trigger_time(rec, key="started"):
+    """Start time (s) of the cycle in which ``key`` (``started``: the skill; ``detected``: the
+    fall detection) first held (-1 if never)."""
+    on = rec[key]
+    return jnp.where(jnp.any(on), rec["time"][jnp.argmax(on)] - CYCLE, -1.0)
 
 
 def scenario_keys(key, n):
@@ -169,21 +234,26 @@ def scenario_keys(key, n):
 
 def make_evaluator(mx, n_cycles: int, start_fn: Callable, fitness_fn: Callable,
                    recorder: Recorder, n_scenarios: int):
-    """``evaluate(theta, key)``: start states from ``start_fn(theta, key) -> (data,
-    policy_state)`` per scenario, a rollout each, ``fitness_fn(traj, theta) -> (f, metrics)``
-    per scenario, averaged over scenarios."""
+    """``evaluate(theta, key, run=True)``: start states from ``start_fn(theta, key) ->
+    (data, policy_state)`` per scenario, a rollout each, ``fitness_fn(traj, theta) -> (f,
+    metrics)`` per scenario, averaged over scenarios (plus the scenarios' ``fitness_min`` and
+    ``fitness_max``). ``run`` False evaluates the null
+    policy (hold the start pose, run no skill) through the same compiled program when it
+    is passed as an array."""
     n_sub = substeps(mx)
 
-    def one(theta, key):
+    def one(theta, key, run):
         data, ps = start_fn(theta, key)
+        ps = ps.replace(run=jnp.asarray(run, bool))
         s0 = init_state(mx, data, ps)
         _, traj = rollout_world(mx, skill_policy, None, s0, n_cycles, record=recorder,
                                 n_substeps=n_sub)
         return fitness_fn(traj, theta)
 
-    def evaluate(theta, key):
-        f, m = jax.vmap(one, in_axes=(None, 0))(theta, scenario_keys(key, n_scenarios))
-        return jnp.mean(f), jax.tree.map(jnp.mean, m)
+    def evaluate(theta, key, run=True):
+        f, m = jax.vmap(one, in_axes=(None, 0, None))(theta, scenario_keys(key, n_scenarios),
+                                                      run)
+        m = jax.tree.map(jnp.mean, m)
+        return jnp.mean(f), {**m, "fitness_min": jnp.min(f), "fitness_max": jnp.max(f)}
 
     return evaluate
-

@@ -1,10 +1,36 @@
-"""What a trial measured, from the per-cycle record of a rollout (pure JAX).
+"""What a trial measured, from its per-cycle record: the ONE definition of every task
+measurement, shared by training (MJX, inside jit/vmap), ``scripts/eval_layer.py`` and the
+MuJoCo C replays (numpy trajectories: every function takes plain arrays and uses ``jnp``).
 
-Touches are counted from the gap between the ball and the robot's colliders (from geom
-poses, ``common.BallGap``) with hysteresis: a touch starts when the gap falls below
-``TOUCH_GAP`` after it had been above ``RELEASE_GAP``, so one contact that flickers between
-cycles is still one touch, and a second, separate contact is a double touch. A contact that
-began before the skill started is not a touch until the gap has opened once.
+Record (a dict of arrays over the T agent cycles of a trial; entry i is the state at the END
+of cycle i, 20 ms apart):
+
+=============  ========  =====================================================================
+key            shape     meaning
+=============  ========  =====================================================================
+``time``       (T,)      s since the trial began (0.02, 0.04, ...); optional, this default
+``standing``   (T,) bool upright and high (``envs.skills.fall.standing``): getups
+``fallen``     (T,) bool the release's fallen rule (``envs.nao.obs.fallen``): kicks
+``ball``       (T, 3)    ball centre, m (world frame, kick direction +x)
+``ball_vel``   (T, 3)    ball velocity, m/s
+``ball_gap``   (T,)      m between the ball's surface and the nearest robot collider,
+                         negative when they overlap (``envs.tasks.common.BallGap``)
+=============  ========  =====================================================================
+
+Entry points: :func:`kick` (``rec, ball0, skill_start``) and :func:`getup`
+(``rec, start, window``); the fitness functions of ``envs.tasks.fitness`` read their dicts.
+
+Kicks. Touches are counted from the ball gap with hysteresis: a touch starts when the gap
+falls below ``TOUCH_GAP`` after it had been above ``RELEASE_GAP`` (one contact that flickers
+between cycles is one touch; a second, separate contact is a double touch). The 20 ms sample
+can miss a kick's few milliseconds of contact, so a cycle also counts as contact when the
+ball's horizontal speed rose by more than ``TOUCH_DV`` while it was within ``NEAR_GAP``
+(rolling friction and bounces never speed it up, so they make no touches). The kick
+time runs from the skill's start to the end of the first touch cycle. A gap below
+``START_CLEARANCE`` at or before the skill starts (a start touching or inside the ball) makes
+the trial a failure (``contact_at_start``). A ball that crosses an end line (wholly past
+x = +-15 m) stops there: the trajectory is held at its first crossing, so distances end at
+the goal line.
 """
 from __future__ import annotations
 
@@ -14,42 +40,77 @@ import jax.numpy as jnp
 from envs import field
 from envs.rollout import CYCLE
 
-TOUCH_GAP = 0.004  # m
+TOUCH_GAP = 0.001  # m: closer is contact (a foot hovering a few mm off the ball is no touch)
 RELEASE_GAP = 0.01  # m
-MOVING_SPEED = 0.05  # m/s: the ball counts as set in motion above this
-TOUCH_DV = 0.05  # m/s: a velocity jump this large near the robot is a contact
+START_CLEARANCE = 0.01  # m: a closer ball at or before the skill's start voids the trial
+TOUCH_DV = 0.05  # m/s: a horizontal speed rise this large near the robot is a contact
 NEAR_GAP = 0.06  # m: a foot moves up to ~4 cm in one cycle
 MIN_KICK_TRAVEL = 0.1  # m: less is "failed to kick" (as the release's FixedKick task)
 BACKWARD_LIMIT = -0.25  # m: ball ending this far behind its start is a failure too
 OPPONENT_HEIGHT = 0.5  # m: "in the air above opponents" (a standing Nao is about 0.6 m)
 GOAL_HEIGHT = field.GOAL_HEIGHT
+GETUP_WINDOW = 4.0  # s scored after the fall (Appendix A)
+_EPS = 1e-6
+
+
+def times(rec):
+    """Cycle end times (s) of a record: ``rec["time"]``, else 0.02, 0.04, ..."""
+    if "time" in rec:
+        return jnp.asarray(rec["time"], jnp.float32)
+    n = next(iter(rec.values())).shape[0]
+    return (jnp.arange(n) + 1) * CYCLE
 
 
 def time_not_standing(standing, window_cycles=None):
-    s = standing if window_cycles is None else standing[:window_cycles]
+    s = jnp.asarray(standing) if window_cycles is None else jnp.asarray(standing)[:window_cycles]
     return CYCLE * jnp.sum(~s)
 
 
-def touches(gap, start_time=0.0, ball_vel=None):
-    """(number of touches, time of the first touch or -1) from the per-cycle ball gap.
+def getup(rec, start, window=GETUP_WINDOW):
+    """Measurements of a getup trial whose scoring window opened at ``start`` (s, the moment
+    the robot was first fallen and the getup began; negative: it never fell, a failure):
+    time not standing over the cycles ending in (start, start + window], cycles the record
+    lacks counting as not standing."""
+    t, st = times(rec), jnp.asarray(rec["standing"], bool)
+    start = jnp.asarray(start, jnp.float32)
+    n_win = round(window / CYCLE)
+    inwin = (t > start + _EPS) & (t <= start + window + _EPS)
+    missing = jnp.maximum(n_win - jnp.sum(inwin), 0)
+    tns = CYCLE * (jnp.sum(inwin & ~st) + missing)
+    fell = start >= 0
+    last = jnp.argmax(jnp.where(inwin, t, -1.0))
+    return {"time_not_standing": jnp.where(fell, tns, jnp.float32(window)),
+            "standing_at_end": fell & st[last] & (missing == 0),
+            "fall_time": start, "fell": fell}
 
-    The gap is sampled once per 20 ms cycle, which can miss a kick's few milliseconds of
-    contact; so a cycle also counts as contact when the ball's velocity jumped by more than
-    ``TOUCH_DV`` while it was within ``NEAR_GAP`` of the robot (at either end of the cycle).
-    """
-    t = (jnp.arange(gap.shape[0]) + 1) * CYCLE
+
+def contact_cycles(gap, ball_vel=None):
+    """(T,) bool: cycles with robot-ball contact (gap below ``TOUCH_GAP``, or the ball's
+    horizontal speed jumping up near the robot, see the module docstring)."""
+    gap = jnp.asarray(gap)
     contact = gap < TOUCH_GAP
     if ball_vel is not None:
-        dv = jnp.linalg.norm(jnp.diff(ball_vel, axis=0, prepend=jnp.zeros_like(ball_vel[:1])),
-                             axis=-1)
+        speed = jnp.linalg.norm(jnp.asarray(ball_vel)[:, :2], axis=-1)
+        dv = jnp.diff(speed, prepend=jnp.zeros_like(speed[:1]))  # a hit speeds the ball up
         near = jnp.minimum(gap, jnp.concatenate([gap[:1], gap[:-1]])) < NEAR_GAP
         contact = contact | ((dv > TOUCH_DV) & near)
+    return contact
+
+
+def touches(gap, start_time=0.0, ball_vel=None, t=None):
+    """(number of touches, end time of the first touch cycle or -1) after ``start_time``.
+
+    A contact already on when the skill starts is not a touch until the gap has opened once
+    (such a trial is void anyway: see ``contact_at_start``)."""
+    gap = jnp.asarray(gap)
+    t = (jnp.arange(gap.shape[0]) + 1) * CYCLE if t is None else jnp.asarray(t)
+    contact = contact_cycles(gap, ball_vel)
 
     def body(c, x):
         in_contact, n, first = c
         on, g, ti = x
         begins = ~in_contact & on
-        start = begins & (ti >= start_time)  # contact already on at the start is no touch
+        start = begins & (ti > start_time + _EPS)
         in_contact = jnp.where(begins, True, jnp.where((g > RELEASE_GAP) & ~on, False,
                                                       in_contact))
         first = jnp.where(start & (n == 0), ti, first)
@@ -60,45 +121,74 @@ def touches(gap, start_time=0.0, ball_vel=None):
     return n, first
 
 
+def clip_at_end_line(ball, radius=field.BALL_RADIUS):
+    """The ball trajectory held at its first sample wholly past either end line (x clamped
+    to the line), so nothing after a crossing counts as distance."""
+    ball = jnp.asarray(ball)
+    line = field.HALF_LENGTH + radius
+    past = jnp.abs(ball[:, 0]) > line
+    i = jnp.where(jnp.any(past), jnp.argmax(past), ball.shape[0] - 1)
+    held = ball[jnp.minimum(jnp.arange(ball.shape[0]), i)]
+    return held.at[:, 0].set(jnp.clip(held[:, 0], -line, line))
+
+
+def path_length(ball):
+    """Horizontal length of the ball's path (m)."""
+    return jnp.sum(jnp.linalg.norm(jnp.diff(jnp.asarray(ball)[:, :2], axis=0), axis=-1))
+
+
+def _up(ball, height, radius):
+    up = (ball[:, 2] - radius) > height
+    return up[1:] & up[:-1]
+
+
 def distance_in_air(ball, height=OPPONENT_HEIGHT, radius=field.BALL_RADIUS):
     """Horizontal distance the ball covered while its bottom was above ``height``."""
-    up = (ball[:, 2] - radius) > height
+    ball = jnp.asarray(ball)
     step = jnp.linalg.norm(jnp.diff(ball[:, :2], axis=0), axis=-1)
-    return jnp.sum(jnp.where(up[1:] & up[:-1], step, 0.0))
+    return jnp.sum(jnp.where(_up(ball, height, radius), step, 0.0))
+
+
+def forward_in_air(ball, height=OPPONENT_HEIGHT, radius=field.BALL_RADIUS):
+    """Forward (+x) distance the ball covered while its bottom was above ``height``: only
+    forward progress counts (sideways or backward flight adds nothing)."""
+    ball = jnp.asarray(ball)
+    dx = jnp.maximum(jnp.diff(ball[:, 0]), 0.0)
+    return jnp.sum(jnp.where(_up(ball, height, radius), dx, 0.0))
 
 
 def crossed_in_goal(ball, radius=field.BALL_RADIUS):
     """True if the ball first crossed the +x goal line between the posts and below the bar
     (judged at the first cycle it is wholly past the line, so a ball that flies over the
     bar and drops behind it is not a goal)."""
+    ball = jnp.asarray(ball)
     past = ball[:, 0] > field.HALF_LENGTH + radius
-    i = jnp.argmax(past)
-    at = ball[i]
+    at = ball[jnp.argmax(past)]
     ok = (jnp.abs(at[1]) < field.GOAL_WIDTH / 2) & (at[2] + radius < field.GOAL_HEIGHT)
     return jnp.any(past) & ok
 
 
 def kick(rec, ball0, skill_start, radius=field.BALL_RADIUS):
-    """Measurements of a kick trial (see the fitness functions in ``envs.tasks.fitness``)."""
-    ball = rec["ball"]
-    n, first = touches(rec["ball_gap"], skill_start, rec["ball_vel"])
+    """Measurements of a kick trial whose skill started at ``skill_start`` (s), the ball at
+    rest at ``ball0`` before it (see the fitness functions in ``envs.tasks.fitness``)."""
+    t = times(rec)
+    raw = jnp.asarray(rec["ball"])
+    ball = clip_at_end_line(raw, radius)
+    gap = jnp.asarray(rec["ball_gap"])
+    ball0 = jnp.asarray(ball0)
+    n, first = touches(gap, skill_start, rec["ball_vel"], t)
+    pre = jnp.any((gap < START_CLEARANCE) & (t <= skill_start + _EPS))
     travel = jnp.linalg.norm(ball[-1, :2] - ball0[:2])
     forward = ball[-1, 0] - ball0[0]
-    t = (jnp.arange(ball.shape[0]) + 1) * CYCLE
-    after = t >= skill_start
-    moving = after & (jnp.linalg.norm(rec["ball_vel"][:, :2], axis=-1) > MOVING_SPEED)
-    first_move = jnp.where(jnp.any(moving), t[jnp.argmax(moving)], -1.0)
-    # the kick is when the ball is first hit (touch) or set moving, whichever comes first
-    hit = jnp.where((first >= 0) & (first_move >= 0), jnp.minimum(first, first_move),
-                    jnp.maximum(first, first_move))
-    kicked = (hit >= 0) & (travel > MIN_KICK_TRAVEL) & (forward > BACKWARD_LIMIT)
+    kicked = ~pre & (n >= 1) & (travel > MIN_KICK_TRAVEL) & (forward > BACKWARD_LIMIT)
+    top = jnp.max(raw[:, 2] + radius)
     return {
-        "kicked": kicked, "n_touches": n,
-        "kick_time": jnp.where(hit >= 0, hit - skill_start, 0.0),
-        "dist_forward": forward, "ball_travel": travel,
+        "kicked": kicked, "n_touches": n, "contact_at_start": pre,
+        "kick_time": jnp.where(first >= 0, first - skill_start, 0.0),
+        "dist_forward": forward, "ball_travel": travel, "ball_path": path_length(ball),
         "dist_in_air": distance_in_air(ball, OPPONENT_HEIGHT, radius),
-        "max_height": jnp.max(ball[:, 2] + radius),
-        "above_goal": jnp.max(ball[:, 2] + radius) > GOAL_HEIGHT,
-        "in_goal": crossed_in_goal(ball, radius),
-        "fell": jnp.any(rec["fallen"] & after),
+        "dist_in_air_forward": forward_in_air(ball, OPPONENT_HEIGHT, radius),
+        "max_height": top, "above_goal": top > GOAL_HEIGHT,
+        "in_goal": crossed_in_goal(raw, radius),
+        "fell": jnp.any(jnp.asarray(rec["fallen"], bool) & (t > skill_start + _EPS)),
     }

@@ -1,0 +1,196 @@
+"""Start states of the skill tasks, sampled per scenario from a key (pure and jittable).
+
+Every start is physically valid by construction:
+
+- kicks (:func:`behind_ball`): the settled stand pose is placed at the skill's offset from
+  the ball plus the server's beam noise, then pushed straight back (along the line from the
+  ball to the robot) by the least distance, found by bisection, that leaves every robot
+  collider ``clearance`` clear of the ball; no start touches or overlaps the ball;
+- getups (:func:`pushed` / :func:`placed_lying`): the fall is simulated inside the trial. A
+  standing robot is tipped over its support edge (a rigid rotation of the whole standing
+  robot, ``speed`` rad/s about the horizontal axis normal to the push direction, pivoting on
+  the sole corners furthest along it), or the robot is placed lying face down / up with its
+  lowest collider 2 mm above the floor, a random heading and a random tilt.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import jax
+import jax.numpy as jnp
+import mujoco
+import numpy as np
+
+from envs.tasks import common
+
+LYING_CLEARANCE = 0.002  # m above the floor
+
+
+def mjx():
+    import contextlib
+    import io
+
+    with contextlib.redirect_stdout(io.StringIO()):  # "Failed to import warp"
+        from mujoco import mjx as m
+    return m
+
+
+def kinematics(mx, qpos):
+    """mjx.Data with ``qpos`` (zero velocities) and its geom poses."""
+    d = mjx().make_data(mx)
+    d = d.replace(qpos=qpos, qvel=jnp.zeros_like(d.qvel))
+    return mjx().kinematics(mx, d)
+
+
+def forward(mx, qpos, qvel=None):
+    """A forwarded mjx.Data at ``qpos`` / ``qvel`` (the start of a trial)."""
+    d = mjx().make_data(mx)
+    d = d.replace(qpos=qpos, qvel=jnp.zeros_like(d.qvel) if qvel is None else qvel)
+    return mjx().forward(mx, d)
+
+
+# ----------------------------------------------------------------------------------------
+# Kicks
+# ----------------------------------------------------------------------------------------
+
+
+def push_clear(gap: common.BallGap, geom_xpos, geom_xmat, ball, direction, clearance,
+               reach: float = 1.0, iters: int = 24):
+    """Distance (m, >= 0) to translate the robot along the horizontal unit ``direction`` so
+    that its gap to the ball is at least ``clearance``: 0 if it already is, else the upper
+    end of a bisection on [0, reach], which always satisfies the clearance (``reach`` is
+    beyond the robot's size), whether or not the gap grows monotonically."""
+    step = jnp.concatenate([direction, jnp.zeros(1)])
+
+    def g(s):
+        return gap(geom_xpos + s * step, geom_xmat, ball)
+
+    def body(_, lohi):
+        lo, hi = lohi
+        mid = 0.5 * (lo + hi)
+        ok = g(mid) >= clearance
+        return jnp.where(ok, lo, mid), jnp.where(ok, mid, hi)
+
+    _, hi = jax.lax.fori_loop(0, iters, body, (jnp.float32(0.0), jnp.float32(reach)))
+    return jnp.where(g(0.0) >= clearance, 0.0, hi)
+
+
+def behind_ball(mx, gap: common.BallGap, stand_q, root: int, qadr, ball_qadr: int, ball0,
+                offset, key, xy_noise: float, yaw_noise: float, joint_noise: float,
+                clearance: float):
+    """(qpos, gap at the start): the stand pose at ``offset`` (x, y, yaw) from the ball with
+    uniform beam noise and Gaussian joint noise, pushed back until ``clearance`` clear."""
+    k1, k2, k3 = jax.random.split(key, 3)
+    xy = ball0[:2] + offset[:2] + jax.random.uniform(k1, (2,), minval=-xy_noise,
+                                                     maxval=xy_noise)
+    yaw = offset[2] + jax.random.uniform(k2, (), minval=-yaw_noise, maxval=yaw_noise)
+    q = common.place_robot(stand_q, root, xy, yaw)
+    q = q.at[qadr].add(joint_noise * jax.random.normal(k3, qadr.shape))
+    q = q.at[ball_qadr:ball_qadr + 3].set(ball0).at[ball_qadr + 3:ball_qadr + 7].set(
+        jnp.array([1.0, 0, 0, 0]))
+    d = kinematics(mx, q)
+    away = q[root:root + 2] - ball0[:2]
+    n = jnp.linalg.norm(away)
+    back = -jnp.array([jnp.cos(yaw), jnp.sin(yaw)])
+    direction = jnp.where(n > 1e-3, away / jnp.maximum(n, 1e-9), back)
+    s = push_clear(gap, d.geom_xpos, d.geom_xmat, ball0, direction, clearance)
+    q = q.at[root:root + 2].add(s * direction)
+    g = gap(d.geom_xpos + s * jnp.concatenate([direction, jnp.zeros(1)]), d.geom_xmat, ball0)
+    return q, g
+
+
+# ----------------------------------------------------------------------------------------
+# Getups
+# ----------------------------------------------------------------------------------------
+
+
+@dataclasses.dataclass(frozen=True)
+class Colliders:
+    """The robot's collider geoms (boxes, spheres, capsules) and its sole boxes."""
+
+    geoms: np.ndarray
+    types: np.ndarray
+    sizes: np.ndarray
+    soles: np.ndarray  # foot (and toe) box geom ids
+    sole_sizes: np.ndarray
+
+    @classmethod
+    def of(cls, m: mujoco.MjModel):
+        from envs.nao.layout import layout
+        from envs.skills.fall import robot_collider_geoms
+
+        ids = np.array(robot_collider_geoms(m))
+        L = layout(m)
+        soles = np.concatenate([np.asarray(L.foot_geoms).reshape(-1),
+                                np.asarray(L.toe_geoms).reshape(-1)])
+        soles = soles[soles >= 0]
+        return cls(ids, np.array(m.geom_type[ids]), np.array(m.geom_size[ids]), soles,
+                   np.array(m.geom_size[soles]))
+
+    def lowest(self, geom_xpos, geom_xmat):
+        """Lowest world z of any collider."""
+        R = geom_xmat[self.geoms].reshape(-1, 3, 3)
+        size = jnp.asarray(self.sizes)
+        box = jnp.sum(jnp.abs(R[:, 2, :]) * size, axis=-1)
+        cap = size[:, 0] + jnp.abs(R[:, 2, 2]) * size[:, 1]
+        t = jnp.asarray(self.types)
+        ext = jnp.where(t == int(mujoco.mjtGeom.mjGEOM_BOX), box,
+                        jnp.where(t == int(mujoco.mjtGeom.mjGEOM_SPHERE), size[:, 0], cap))
+        return jnp.min(geom_xpos[self.geoms, 2] - ext)
+
+    def sole_corners(self, geom_xpos, geom_xmat):
+        """(N, 3) world corners of the sole boxes."""
+        signs = jnp.array([[a, b, c] for a in (-1, 1) for b in (-1, 1) for c in (-1, 1)],
+                          jnp.float32)
+        R = geom_xmat[self.soles].reshape(-1, 3, 3)
+        local = signs[None] * jnp.asarray(self.sole_sizes)[:, None, :]  # (G, 8, 3)
+        return (geom_xpos[self.soles][:, None, :] + jnp.einsum("gij,gkj->gki", R, local)
+                ).reshape(-1, 3)
+
+
+def tipping_velocity(cols: Colliders, d, root: int, root_dof: int, qvel,
+                     heading, speed):
+    """qvel of a standing robot tipping as one rigid body over its support edge in the
+    horizontal direction ``heading`` (rad, world) at ``speed`` rad/s."""
+    u = jnp.array([jnp.cos(heading), jnp.sin(heading), 0.0])
+    c = cols.sole_corners(d.geom_xpos, d.geom_xmat)
+    low = c[:, 2] < jnp.min(c[:, 2]) + 0.005
+    proj = jnp.where(low, c @ u, -jnp.inf)
+    edge = low & (proj > jnp.max(proj) - 0.01)
+    pivot = jnp.sum(jnp.where(edge[:, None], c, 0.0), 0) / jnp.maximum(jnp.sum(edge), 1)
+    pivot = pivot.at[2].set(jnp.min(c[:, 2]))
+    w = speed * jnp.cross(jnp.array([0.0, 0.0, 1.0]), u)  # world frame: tips the top along u
+    p = d.qpos[root:root + 3]
+    Rr = _quat_mat(d.qpos[root + 3:root + 7])
+    return qvel.at[root_dof:root_dof + 3].set(jnp.cross(w, p - pivot)).at[
+        root_dof + 3:root_dof + 6].set(Rr.T @ w)  # free joint: angular velocity in body frame
+
+
+def _quat_mat(q):
+    w, x, y, z = q / jnp.linalg.norm(q)
+    return jnp.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+                      [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+                      [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
+
+
+def _axis_quat(axis, angle):
+    return jnp.concatenate([jnp.cos(angle / 2)[None], jnp.sin(angle / 2) * jnp.asarray(axis)])
+
+
+def lying_quat(face_down: bool, yaw, tilt_pitch, tilt_roll):
+    """Torso orientation lying face down / up after heading ``yaw``, tilted by small extra
+    pitch and roll (rad)."""
+    pitch = (math.pi / 2 if face_down else -math.pi / 2) + tilt_pitch
+    q = common.quat_mul(common.yaw_quat(yaw), _axis_quat(jnp.array([0.0, 1.0, 0.0]), pitch))
+    return common.quat_mul(q, _axis_quat(jnp.array([1.0, 0.0, 0.0]), tilt_roll))
+
+
+def placed_lying(mx, cols: Colliders, base_q, root: int, qadr, lying_pose, face_down: bool,
+                 xy, yaw, tilt_pitch, tilt_roll, joint_noise_q):
+    """qpos of a robot placed lying (face down / up), lowest collider 2 mm above the floor."""
+    q = base_q.at[root:root + 3].set(jnp.array([xy[0], xy[1], 0.3]))
+    q = q.at[root + 3:root + 7].set(lying_quat(face_down, yaw, tilt_pitch, tilt_roll))
+    q = q.at[qadr].set(lying_pose + joint_noise_q)
+    d = kinematics(mx, q)
+    return q.at[root + 2].add(LYING_CLEARANCE - cols.lowest(d.geom_xpos, d.geom_xmat))
