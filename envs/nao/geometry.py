@@ -92,3 +92,22 @@ def sole_corners(geom_xpos, geom_xmat, geom_size, L):
     :func:`sole_geoms`; a foot standing in for a missing toe repeats its corners)."""
     c = box_corners(geom_xpos, geom_xmat, geom_size, sole_geoms(L))
     return c.reshape(c.shape[0], -1, 3)
+
+
+def lowest_z(geom_xpos, geom_xmat, geom_size, geom_type, ids):
+    """Lowest world z of the box, sphere and capsule geoms ``ids`` (other types ignored):
+    how far a robot is above the floor when placing it."""
+    import mujoco
+
+    xp = xp_of(geom_xpos, geom_xmat, geom_size)
+    ids = np.asarray(ids)
+    R = geom_xmat[ids].reshape(-1, 3, 3)
+    size = geom_size[ids]
+    t = np.asarray(geom_type)[ids]
+    box = xp.sum(xp.abs(R[:, 2, :]) * size, axis=-1)
+    capsule = size[:, 0] + xp.abs(R[:, 2, 2]) * size[:, 1]
+    ext = xp.where(t == int(mujoco.mjtGeom.mjGEOM_BOX), box,
+                   xp.where(t == int(mujoco.mjtGeom.mjGEOM_SPHERE), size[:, 0], capsule))
+    known = np.isin(t, [int(mujoco.mjtGeom.mjGEOM_BOX), int(mujoco.mjtGeom.mjGEOM_SPHERE),
+                        int(mujoco.mjtGeom.mjGEOM_CAPSULE)])
+    return xp.min(xp.where(known, geom_xpos[ids, 2] - ext, xp.inf))

@@ -24,7 +24,7 @@ import math
 import numpy as np
 
 # one implementation of each (envs.nao): re-exported here for the getup code's callers
-from envs.nao.geometry import quat_mul, torso_axes, xp_of, yaw_quat  # noqa: F401
+from envs.nao.geometry import lowest_z, quat_mul, torso_axes, xp_of, yaw_quat  # noqa: F401
 from envs.nao.obs import GRAVITY, gravity_in_torso  # noqa: F401
 from envs.nao.obs import torso_fallen as fallen  # noqa: F401
 
@@ -62,22 +62,7 @@ def lying_quat(face_down: bool, yaw: float = 0.0):
 
 def _lowest_collider_z(m, d, robot_geoms):
     """Lowest point of the robot's collider geoms (boxes, spheres, capsules) in the world."""
-    import mujoco
-
-    low = np.inf
-    for g in robot_geoms:
-        pos, R, size = d.geom_xpos[g], d.geom_xmat[g].reshape(3, 3), m.geom_size[g]
-        t = m.geom_type[g]
-        if t == mujoco.mjtGeom.mjGEOM_BOX:
-            ext = np.abs(R[2]) @ size
-        elif t == mujoco.mjtGeom.mjGEOM_SPHERE:
-            ext = size[0]
-        elif t == mujoco.mjtGeom.mjGEOM_CAPSULE:
-            ext = size[0] + abs(R[2, 2]) * size[1]
-        else:
-            continue
-        low = min(low, pos[2] - ext)
-    return low
+    return float(lowest_z(d.geom_xpos, d.geom_xmat, m.geom_size, m.geom_type, robot_geoms))
 
 
 def robot_collider_geoms(m, prefix: str = ""):

@@ -141,11 +141,13 @@ def restart(world: World, qpos) -> np.ndarray:
 
 
 def replay(world: World, skill: CompiledSkill, theta=None, *, n_cycles: int,
-           start_time: float = 0.0, q0=None, hold=None, on_fall: bool = False) -> Trace:
+           start_time: float = 0.0, q0=None, hold=None, on_fall: bool = False,
+           **policy_options) -> Trace:
     """Run the MJX tasks' skill policy (``envs.tasks.common.skill_policy``) for ``n_cycles``
     cycles from the current state: hold ``hold`` (default ``q0``, default the current joint
-    angles) until ``start_time`` (or, ``on_fall``, until the robot is fallen), then the
-    skill, then its final targets."""
+    angles) until ``start_time`` (or, ``on_fall``, until the agent detects the fall and the
+    torso is still, ``policy_options`` as in ``common.policy_state``), then the skill, then
+    its final targets."""
     import jax
     import jax.numpy as jnp
 
@@ -158,9 +160,8 @@ def replay(world: World, skill: CompiledSkill, theta=None, *, n_cycles: int,
     th = jnp.asarray(skill.defaults if theta is None else theta, jnp.float32)
     q0j = jnp.asarray(q0, jnp.float32)
     hold = q0j if hold is None else jnp.asarray(hold, jnp.float32)
-    ps = common.SkillPolicyState(E.init(skill, th, q0j, body_type=world.body_type),
-                                 jnp.float32(start_time), hold, on_fall=jnp.asarray(on_fall),
-                                 started=jnp.asarray(False), run=jnp.asarray(True))
+    ps = common.policy_state(E.init(skill, th, q0j, body_type=world.body_type), start_time,
+                             hold, on_fall, **policy_options)
     policy = world._cache.get("policy")
     if policy is None:
         policy = world._cache["policy"] = jax.jit(common.skill_policy)
@@ -308,14 +309,15 @@ def _world_matches(world: World, cfg):
 
 
 def getup_metrics(tr: Trace, window: float = GETUP_WINDOW) -> dict:
-    """The getup task's metrics (``measure.getup`` from the skill's trigger, fitness
-    ``fitness.getup``), plus replay-only facts of the whole trace after the trigger: when
+    """The getup task's metrics (``measure.getup`` from the fall's detection, or from the
+    skill's start when the policy did not wait for a fall; fitness ``fitness.getup``), plus
+    replay-only facts of the whole trace after that moment: when
     the robot first stood, whether it stood at the trace's end (after any hold), whether it
     went down again after first standing."""
     from envs.tasks import common, fitness, measure
 
     rec = record(tr, task_recorder(tr.world, with_ball=False))
-    start = common.trigger_time(rec)
+    start = common.trigger_time(rec, "detected" if rec["detected"].any() else "started")
     mm = measure.getup(rec, start, window)
     st = rec["standing"] & (rec["time"] > float(start) + 1e-6)
     first = int(np.argmax(st)) if st.any() else -1
@@ -376,38 +378,55 @@ def place_lying_start(world: World, face_down: bool, yaw: float = 0.0) -> np.nda
     return np.array(sim.d.qpos)
 
 
+def getup_trial(world: World, skill: CompiledSkill, theta, cfg, qpos, qvel, pushed: bool,
+                hold: float = 0.0, stand_qpos=None) -> Trace:
+    """Replay one getup trial from a start state (``qpos``, ``qvel``; e.g. the task's own
+    ``sample_start``) as the getup task runs it: the start pose held (the settled stand's
+    angles when ``pushed``, else the lying pose) until the agent detects the fall and the
+    torso is still, then the skill; ``max_fall + window`` s, plus ``hold`` s."""
+    import mujoco
+
+    from envs.tasks import kick
+
+    sim = world.sim
+    qadr = sim.L.qadr.reshape(-1)
+    if pushed:  # (settled_stand steps its own data, not the world's)
+        stand = kick.settled_stand(world.m, world.body_type) if stand_qpos is None else stand_qpos
+        hold_q = np.asarray(stand)[qadr]
+    else:
+        hold_q = lying_joint_pose(world.body_type)
+    q = np.array(qpos, np.float64)
+    if sim.L.has_ball:  # ball out of the way
+        q[sim.L.ball_qadr:sim.L.ball_qadr + 3] = [5.0, 5.0, 0.042]
+    restart(world, q)
+    sim.d.qvel[:] = np.asarray(qvel, np.float64)
+    mujoco.mj_forward(world.m, sim.d)
+    sim._start()
+    n = int(round((cfg.max_fall + cfg.window + hold) / CYCLE))
+    return replay(world, skill, theta, n_cycles=n, start_time=math.inf, hold=hold_q,
+                  on_fall=True, still_rate=cfg.still_rate, max_wait=cfg.max_wait)
+
+
 def run_getup(world: World, skill: CompiledSkill, theta=None, *, face_down: bool,
               push: bool = False, speed: float = 3.75, hold: float = 3.0,
               task: Optional[str] = None) -> tuple:
-    """One trial of the getup task in MuJoCo C, noise-free: placed lying (or ``push``:
-    the settled stand tipped over at ``speed`` rad/s); the stand pose is held until the robot
-    is fallen, then the getup runs; measured over the task's window from that moment. The
-    rollout lasts the task's ``max_fall + window`` plus ``hold`` s."""
-    import mujoco
-
+    """One trial of the getup task in MuJoCo C, noise-free (:func:`getup_trial`): placed
+    lying (or ``push``:
+    the settled stand tipped over at ``speed`` rad/s); the start pose is held until the
+    agent detects the fall and the torso is still (the task's policy), then the getup runs;
+    measured over the task's window from the detection. The rollout lasts the task's
+    ``max_fall + window`` plus ``hold`` s."""
     from envs.tasks import kick
 
     task = task or ("getup_front_primitive" if face_down else "getup_back_primitive")
     cfg = task_config(task, body_type=world.body_type)
     _world_matches(world, cfg)
     stand_q = kick.settled_stand(world.m, world.body_type)
-    ball_far = np.array([5.0, 5.0, 0.042])
     if push:
         q, v = tip_over(world, face_down, speed, stand_q)
     else:
         q, v = place_lying_start(world, face_down), np.zeros(world.m.nv)
-    if world.sim.L.has_ball:
-        bq = int(world.sim.L.ball_qadr)
-        q = q.copy()
-        q[bq:bq + 3] = ball_far
-    restart(world, q)
-    world.sim.d.qvel[:] = v
-    mujoco.mj_forward(world.m, world.sim.d)
-    world.sim._start()
-    hold_q = stand_q[world.sim.L.qadr.reshape(-1)]
-    n = int(round((cfg.max_fall + cfg.window + hold) / CYCLE))
-    tr = replay(world, skill, theta, n_cycles=n, start_time=math.inf, hold=hold_q,
-                on_fall=True)
+    tr = getup_trial(world, skill, theta, cfg, q, v, push, hold=hold, stand_qpos=stand_q)
     met = {"task": task, "start": "pushed" if push else "placed lying"}
     if push:
         met["push_speed"] = speed
@@ -469,6 +488,15 @@ def start_kick(world: World, skill: CompiledSkill, theta, cfg, push_clear: bool 
     return restart(world, q)
 
 
+def kick_trial(world: World, skill: CompiledSkill, theta, cfg, qpos) -> Trace:
+    """Replay one kick trial from start ``qpos`` (at rest; e.g. the task's own
+    ``sample_start``) as the kick task runs it: ``cfg.settle`` s holding the start angles,
+    then the skill, ``settle + seconds`` s in all."""
+    q0 = restart(world, qpos)
+    n = int(round((cfg.settle + cfg.seconds) / CYCLE))
+    return replay(world, skill, theta, n_cycles=n, start_time=cfg.settle, q0=q0)
+
+
 def kick_metrics(tr: Trace, task_id: str, ball0, n_cycles: Optional[int] = None) -> dict:
     """The kick task's fitness and ``measure.kick`` metrics of a trace (its first
     ``n_cycles`` cycles: the task's window), plus the replay-only final sideways offset."""
@@ -498,9 +526,8 @@ def run_kick(world: World, skill: CompiledSkill, theta=None, *, settle: Optional
     over = {k: v for k, v in (("settle", settle), ("seconds", seconds)) if v is not None}
     cfg = task_config(task_id, body_type=world.body_type, **over)
     _world_matches(world, cfg)
-    q0 = start_kick(world, skill, theta, cfg, push_clear=push_clear)
-    n = int(round((cfg.settle + cfg.seconds) / CYCLE))
-    tr = replay(world, skill, theta, n_cycles=n, start_time=cfg.settle, q0=q0)
+    start_kick(world, skill, theta, cfg, push_clear=push_clear)
+    tr = kick_trial(world, skill, theta, cfg, np.array(world.sim.d.qpos))
     met = dict(task=task_id, settle=cfg.settle, seconds=cfg.seconds,
                start="pushed clear" if push_clear else "nominal")
     met.update(kick_metrics(tr, task_id, (cfg.ball[0], cfg.ball[1], 0.042)))
