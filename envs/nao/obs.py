@@ -158,17 +158,23 @@ def gravity_in_torso(torso_quat):
     return GRAVITY * xp.stack([fwd[..., 2], left[..., 2], up[..., 2]], -1)
 
 
+def accel_fallen(accel):
+    """The release's fall thresholds on an accelerometer reading (torso frame, m/s^2; this
+    frame's x forward, y left): face down x < -7.5, on the back x > 6.5, on a side
+    |y| > 6.5. numpy or jax, any leading shape."""
+    xp = xp_of(accel)
+    return (accel[..., 0] > 6.5) | (accel[..., 0] < -7.5) | (xp.abs(accel[..., 1]) > 6.5)
+
+
 def torso_fallen(torso_quat, torso_z=None, min_height: float = 0.2):
     """The release's accelerometer rule on the noiseless gravity direction, plus height.
 
     The release (server frame, smoothed accelerometer) calls a fall when lying on the back
     (|a| > 6.5 along the back axis), face down (> 7.5 along the front axis), or on a side
     (|a_side| > 6.5). In this frame: g_t = R^T (0,0,g); back: g_t.x > 6.5; front:
-    g_t.x < -7.5; side: |g_t.y| > 6.5; or (when ``torso_z`` is given) the torso centre is
-    below ``min_height``. numpy or jax, any leading shape."""
-    xp = xp_of(torso_quat, torso_z)
-    g = gravity_in_torso(torso_quat)
-    out = (g[..., 0] > 6.5) | (g[..., 0] < -7.5) | (xp.abs(g[..., 1]) > 6.5)
+    g_t.x < -7.5; side: |g_t.y| > 6.5 (:func:`accel_fallen`); or (when ``torso_z`` is
+    given) the torso centre is below ``min_height``. numpy or jax, any leading shape."""
+    out = accel_fallen(gravity_in_torso(torso_quat))
     if torso_z is not None:
         out = out | (torso_z < min_height)
     return out
