@@ -11,6 +11,7 @@ cannot be read raises ``CheckpointError``; nothing is overwritten or deleted sil
 """
 from __future__ import annotations
 
+import json
 import logging
 import os
 
@@ -76,11 +77,12 @@ class Checkpointer:
                     f"by an older version, whose {k} may differ from this run's ({want!r}; "
                     "docs/oll.md says what changed). It cannot be resumed safely; the "
                     "checkpoint was not touched (scripts/export_run.py still exports it).")
-            got = saved.get(k)
-            if got != want:
+            got = _plain(saved.get(k))
+            if got != _plain(want):
+                where, there, here = first_difference(got, _plain(want), k)
                 raise CheckpointError(
-                    f"checkpoint {step} in {self.directory} belongs to another run: {k} is "
-                    f"{got!r} there and {want!r} here. Use a new run directory (or the "
+                    f"checkpoint {step} in {self.directory} belongs to another run: {where} is "
+                    f"{there!r} there and {here!r} here. Use a new run directory (or the "
                     "original configuration); the checkpoint was not touched.")
         return meta
 
@@ -109,6 +111,33 @@ class Checkpointer:
 
     def close(self):
         self._mgr.close()
+
+
+def first_difference(a, b, path: str):
+    """``(dotted key, value in a, value in b)`` of the first place two identities differ, so a
+    refusal names the changed field (``tasks.Kick_Fast_Primitive.settle``), not two dicts."""
+    if isinstance(a, dict) and isinstance(b, dict):
+        for k in sorted(set(a) | set(b)):
+            if a.get(k, _MISSING) != b.get(k, _MISSING):
+                return first_difference(a.get(k, _MISSING), b.get(k, _MISSING), f"{path}.{k}")
+    if isinstance(a, list) and isinstance(b, list) and len(a) == len(b):
+        for i, (x, y) in enumerate(zip(a, b)):
+            if x != y:
+                return first_difference(x, y, f"{path}[{i}]")
+    return path, a, b
+
+
+class _Missing:
+    def __repr__(self):
+        return "<absent>"
+
+
+_MISSING = _Missing()
+
+
+def _plain(x):
+    """JSON round trip: tuples become lists, as they read back from a checkpoint."""
+    return json.loads(json.dumps(_jsonable(x)))
 
 
 def _jsonable(x):

@@ -16,7 +16,7 @@ import fcntl
 import json
 import os
 
-from oll.checkpoint import CheckpointError
+from oll.checkpoint import CheckpointError, first_difference
 
 IDENTITY_FILE = "run.json"
 # what a run writes; a folder holding any of these is a run's folder
@@ -86,11 +86,11 @@ class RunFolder:
         wanted = json.loads(json.dumps(identity, default=float))
         for key in sorted(set(saved) | set(wanted)):
             if saved.get(key) != wanted.get(key):
+                where, there, here = first_difference(saved.get(key), wanted.get(key), key)
                 raise CheckpointError(
-                    f"run folder {self.path} belongs to another run: {key} is "
-                    f"{_short(saved.get(key))} there and {_short(wanted.get(key))} here "
-                    f"({IDENTITY_FILE}); nothing was written: use a new run directory (or the "
-                    "original configuration)")
+                    f"run folder {self.path} belongs to another run: {where} is "
+                    f"{_short(there)} there and {_short(here)} here ({IDENTITY_FILE}); nothing "
+                    "was written: use a new run directory (or the original configuration)")
 
     def record_identity(self, identity: dict):
         """Write ``run.json`` (once the identity has been checked)."""
@@ -115,5 +115,5 @@ def _has_checkpoints(path: str) -> bool:
 
 
 def _short(value, limit: int = 160) -> str:
-    text = json.dumps(value, sort_keys=True, default=float)
+    text = json.dumps(value, sort_keys=True, default=repr)
     return text if len(text) <= limit else text[:limit] + "..."

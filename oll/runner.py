@@ -213,19 +213,25 @@ def _run_identity(curriculum, seed, layers, optimizer=None, init_theta=None):
 
     The optimiser settings are part of it (they change the search), except ``devices``:
     the result does not depend on how many devices evaluate it; so are the task packages'
-    registered defaults (``oll.tasks.register_defaults``: the physics options) and the
-    initial parameters (``init``: a digest of ``init_theta``, or None for the defaults)."""
+    registered defaults (``oll.tasks.register_defaults``: the physics options), each layer's
+    resolved task config (``tasks``: ``oll.tasks.resolved_config``, defaults included, so a
+    changed task default refuses an old checkpoint) and the initial parameters (``init``: a
+    digest of ``init_theta``, or None for the defaults)."""
     order = list(curriculum.order)
     if layers:
         unknown = [n for n in layers if n not in curriculum.layers]
         if unknown:
             raise CurriculumError(f"unknown layer(s) {unknown}; layers: {order}")
         order = [n for n in order if n in set(layers)]
+    tasks = {}
+    for n in order:  # resolved task configs (defaults included); bad task options fail here
+        layer = curriculum.layers[n]
+        tasks[n] = task_registry.resolved_config(layer.task, **dict(layer.task_options))
     identity = {"curriculum": curriculum.fingerprint(), "seed": int(seed),
                 "layers": order, "registry_size": curriculum.registry.size,
                 "optimizer": {k: v for k, v in sorted((optimizer or {}).items())
                               if k != "devices"},
-                "defaults": task_registry.result_defaults(),
+                "defaults": task_registry.result_defaults(), "tasks": tasks,
                 "init": None if init_theta is None else hashlib.sha256(
                     np.asarray(init_theta, np.float64).tobytes()).hexdigest()[:32]}
     return order, identity
@@ -253,7 +259,8 @@ def export_latest(curriculum: Curriculum, run_dir: str, seed: int = 0,
     """
     reg = curriculum.registry
     _, identity = _run_identity(curriculum, seed, layers, optimizer)
-    identity.pop("defaults")  # exporting simulates nothing: any physics defaults will do
+    for key in ("defaults", "tasks"):  # exporting simulates nothing: any task rules will do
+        identity.pop(key)
     ckpt = Checkpointer(os.path.join(run_dir, "checkpoints"), identity)
     try:
         step = ckpt.latest_step()

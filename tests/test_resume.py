@@ -1,4 +1,5 @@
 """Checkpoints: an interrupted run resumes bit-identically; bad checkpoints are refused."""
+import dataclasses
 import os
 import signal
 import subprocess
@@ -266,3 +267,44 @@ def test_resume_with_other_initial_parameters_is_refused(tmp_path):
     with pytest.raises(CheckpointError, match="belongs to another run: init"):
         run(cur, tmp_path)
     assert run(cur, tmp_path, init_theta=init).completed == ["Sub_A", "Sub_B", "Joint"]
+
+
+@dataclasses.dataclass(frozen=True)
+class _SubConfig:
+    """A declared (typed-defaults) version of the analytic sub-task, for the identity test."""
+
+    block: str = "a"
+    target_seed: int = 1
+    noise: float = 0.01
+
+
+def _declared_sub(curriculum, layer, config):
+    from oll.synthetic import make_sub
+
+    return make_sub(curriculum, layer, **dataclasses.asdict(config))
+
+
+def test_a_changed_task_default_refuses_the_old_checkpoint(tmp_path, monkeypatch):
+    """The resolved task config (defaults included) is part of a run's identity: changing a
+    declared task's default refuses the old checkpoint, naming the field."""
+    from oll import tasks
+
+    name = "test_declared_sub"
+    if name not in tasks._DECLS:
+        tasks.declare(name, _SubConfig(), _declared_sub, failure=None)
+    spec = {"name": "declared", "layer_defaults": {"population": 8, "scenarios": 1},
+            "blocks": {"a": {"size": 4, "lower": -5, "upper": 5, "scale": 0.5}},
+            "layers": [{"name": "Sub_A", "id": "L1", "task": name, "open": ["a"],
+                        "generations": 8}]}
+    cur = Curriculum.from_dict(spec)
+    run(cur, tmp_path, stop_after_generations=4)
+    decl = tasks._DECLS[name]
+    with monkeypatch.context() as mp:
+        mp.setitem(tasks._DECLS, name, dataclasses.replace(decl, config=_SubConfig(noise=0.02)))
+        with pytest.raises(CheckpointError, match=r"tasks\.Sub_A\.noise is 0\.01 there and "
+                                                  r"0\.02 here"):
+            run(cur, tmp_path)
+        os.remove(tmp_path / "run.json")  # the checkpoint itself refuses too
+        with pytest.raises(CheckpointError, match=r"checkpoint 4 .* tasks\.Sub_A\.noise"):
+            run(cur, tmp_path)
+    assert run(cur, tmp_path).completed == ["Sub_A"]

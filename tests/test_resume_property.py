@@ -168,3 +168,38 @@ def test_seeds_and_reopen_reach_the_resumed_layer(tmp_path, reference):
     assert not np.allclose(problem.base[a], reg.defaults[a])
     seam = reg.block_slice("seam")
     assert np.allclose(problem.base[seam], np.clip(learned_a[a][:2], -3, 3))
+
+
+ROBOT = {
+    "name": "resume_robot",
+    "layer_defaults": {"population": 4, "scenarios": 2},
+    "blocks": {"kick_fast": {"size": 33}, "kick_fast_pos": {"names": ["x_offset", "y_offset"]}},
+    "layers": [
+        {"name": "Kick_Pos", "id": "L1", "task": "kick_fast_primitive",
+         "open": ["kick_fast_pos"], "generations": 2},
+        {"name": "Kick_Pose", "id": "L2", "task": "kick_fast_primitive", "uses": ["Kick_Pos"],
+         "open": ["kick_fast"], "reopen": ["kick_fast_pos"], "generations": 2},
+    ],
+}
+
+
+@pytest.mark.slow
+def test_robot_layer_with_uses_resumes_at_every_checkpoint(tmp_path):
+    """The same property on MJX: a kick layer that uses and reopens an earlier one, stopped
+    at each of its checkpoints, ends bit-identical to the uninterrupted run."""
+    from oll.curriculum import Curriculum
+    from oll.runner import run_curriculum
+    from oll.tasks import provided_blocks
+
+    cur = Curriculum.from_dict(ROBOT, blocks=provided_blocks(list(ROBOT["blocks"])))
+
+    def go(d, **kw):
+        return run_curriculum(cur, str(d), seed=1, checkpoint_every=1, progress=False,
+                              tensorboard=False, **kw)
+
+    full = go(tmp_path / "full")
+    ref = (full, outcome(tmp_path / "full"))
+    for step in (1, 2, 3):
+        d = tmp_path / f"stop{step}"
+        assert sum(len(v) for v in go(d, stop_after_generations=step).history.values()) == step
+        assert_same(go(d), d, ref)
