@@ -135,7 +135,8 @@ def add_contact_pairs(contact, types, with_ball, o):
         ET.SubElement(contact, "pair", name="floor-ball", geom1="floor", geom2="ball", condim="6",
                       friction=_fmt((0.6, 0.6, 0.005, o.ball_rolling_friction,
                                      o.ball_rolling_friction)),
-                      solref=BALL_FLOOR_SOLREF)
+                      solref=BALL_FLOOR_SOLREF,
+                      solimp=_fmt((o.ball_floor_impedance, 0.95, 0.002, 0.5, 2)))
         which = "full" if o.ball_contacts == "full" else "ball_legs"
         for i, t in enumerate(types):
             pre = robot_prefix(i, n)

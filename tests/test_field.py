@@ -145,3 +145,11 @@ def test_goal_post_bounce_in_mjx(ball_world):
     assert float(dx.qvel[L.ball_dadr]) < 0
     np.testing.assert_allclose(np.asarray(dx.qpos[b]), d.qpos[b], atol=5e-3)
     np.testing.assert_allclose(np.asarray(dx.qvel[v]), d.qvel[v], atol=2e-2)
+
+
+def test_ball_placed_on_the_floor_comes_to_rest(ball_world):
+    """A ball put down at z = radius settles within about 0.5 s (it used to keep a sub-mm
+    hop at +-0.05 m/s, which the kick measurement read as touches)."""
+    xs, v = _shoot(ball_world, (0.0, 0.0, field.BALL_RADIUS), (0.0, 0.0, 0.0), seconds=1.0)
+    assert abs(v[2]) < 0.005
+    assert abs(xs[-1, 2] - field.BALL_RADIUS) < 1e-3

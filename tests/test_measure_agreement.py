@@ -9,18 +9,18 @@ left is the physics: MJX's Newton solve in float32 against MuJoCo C's in float64
 Measured on the 2-core development CPU (jax 0.10.2, mujoco-mjx 3.17, exact line search),
 2026-12-15, the hand-written skill and four candidates with its block perturbed:
 
-- kick_fast (5% of each range): |dist_forward| gaps 0.023, 0.006, 0.002, 0.086, 0.000 m,
-  max_height <= 2 mm, kicked always equal; candidate 3 falls in C and not in MJX (a
-  perturbed stance near its balance limit). The replay's own start gives the same metrics
-  as the task's start to every printed digit.
+- kick_fast (5% of each range): |dist_forward| gaps 0.008 (hand-written: 1.053 m MJX,
+  1.061 m C), 0.015, 0.039, 0.083, 0.000 m; max_height <= 1.7 mm; kick_time, n_touches,
+  kicked equal in all five; candidate 3 falls in C and not in MJX (a perturbed stance near
+  its balance limit). The replay's own start gives the same metrics as the task's start to
+  every printed digit.
 - getup_back placed lying (2%): time not standing 1.36/1.34, 2.80/2.82, 4.00/1.26,
   4.00/4.00, 3.64/3.66 s (MJX/C), fall detected at 0.20 s in all: within one cycle where the
   outcome agrees; candidate 2 stands in C and falls back in MJX (the getup is chaotic: GPU
   and CPU MJX disagree on such trials too, docs/results.md).
 
 So the tests require the hand-written skill to agree within the tolerances, and at least 3
-of the 5 trials (measured 4) to agree on every metric. The touch timing is a known gap
-(``test_kick_fast_touch_timing_agrees``, strict xfail). One compile of each MJX task: the
+of the 5 trials (measured 4) to agree on every metric. One compile of each MJX task: the
 module takes about 3 min here, hence ``slow``.
 """
 import jax
@@ -38,10 +38,9 @@ CUR = "configs/curriculum/oll2014.yaml"
 # |MJX - C| allowed per metric (measured gaps in the module docstring): the kick is one
 # hit, distances agree to a few cm; the getup is compared by its outcome and its time not
 # standing to a few cycles.
-KICK_TOL = {"dist_forward": 0.10, "ball_travel": 0.10, "max_height": 0.03}
-KICK_EXACT = ("kicked", "fell", "contact_at_start", "in_goal")
-TOUCH_TOL = {"kick_time": 0.021}  # one cycle
-TOUCH_EXACT = ("n_touches",)
+KICK_TOL = {"dist_forward": 0.10, "ball_travel": 0.10, "max_height": 0.03,
+            "kick_time": 0.021}  # one cycle
+KICK_EXACT = ("kicked", "fell", "contact_at_start", "in_goal", "n_touches")
 GETUP_TOL = {"time_not_standing": 0.10, "fall_time": 0.021}
 GETUP_EXACT = ("standing_at_end", "fell")
 
@@ -107,10 +106,10 @@ def kick_runs():
         c["fitness_task"] = float(f[i])
         rebuilt, _ = S.run_kick(world, skill, th)
         mj = {k: float(v[i]) for k, v in m.items()}
-        print(i, "mjx", {k: round(mj[k], 4) for k in ("fitness", *KICK_TOL, *TOUCH_TOL, "n_touches")
-                         if k in mj}, "f", round(float(f[i]), 4))
-        print("  c", {k: c[k] for k in ("fitness", *KICK_TOL, *TOUCH_TOL, "n_touches")},
-              "rebuilt", {k: rebuilt[k] for k in ("fitness", *KICK_TOL, *TOUCH_TOL)})
+        print(i, "mjx", {k: round(mj[k], 4) for k in (*KICK_TOL, "n_touches", "fell")},
+              "f", round(float(f[i]), 4))
+        print("  c", {k: c[k] for k in ("fitness", *KICK_TOL, "n_touches", "fell")},
+              "rebuilt", {k: rebuilt[k] for k in ("fitness", *KICK_TOL)})
         runs.append((float(f[i]), mj, c, rebuilt))
     return runs
 
@@ -128,26 +127,14 @@ def test_kick_fast_mjx_and_c_replay_agree(kick_runs):
             assert rebuilt[k] == c[k], (i, k, rebuilt[k], c[k])
         for k, tol in KICK_TOL.items():
             assert abs(rebuilt[k] - c[k]) <= 1e-3, (i, k, rebuilt[k], c[k])
-    assert _agree(kick_runs[0][1], kick_runs[0][2], KICK_EXACT, KICK_TOL) == []
+    f, mj, c, _ = kick_runs[0]  # the hand-written kick: every metric and the fitness
+    assert _agree(mj, c, KICK_EXACT, KICK_TOL) == [], (mj, c)
+    assert abs(f - c["fitness"]) <= KICK_TOL["dist_forward"]
     ok = [i for i, r in enumerate(kick_runs) if not _agree(r[1], r[2], KICK_EXACT, KICK_TOL)]
     print("agree:", ok, "max |mjx - c|", {k: round(max(abs(r[1][k] - r[2][k]) for r in kick_runs), 4)
                                           for k in KICK_TOL})
     assert len(ok) >= 3, [(i, _agree(r[1], r[2], KICK_EXACT, KICK_TOL))
                           for i, r in enumerate(kick_runs)]
-
-
-@pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason=(
-    "A ball resting on the floor can keep a sub-mm hop (vertical velocity +-0.05 m/s, "
-    "period 45 ms; from the kick's start MJX's does, MuJoCo C's settles), and "
-    "measure.contact_cycles' velocity-jump rule (|dv| > TOUCH_DV = 0.05 m/s within 6 cm "
-    "of the robot) counts it as touches: in MJX the hand-written kick 'touches' 0.04 s "
-    "after its start (C: 0.14 s) and twice. Fix belongs in envs/tasks/measure.py (e.g. "
-    "only the horizontal velocity jump) or in the ball-floor contact."))
-def test_kick_fast_touch_timing_agrees(kick_runs):
-    f, mj, c, _ = kick_runs[0]  # the hand-written kick
-    assert _agree(mj, c, TOUCH_EXACT, TOUCH_TOL) == [], (mj, c)
-    assert abs(f - c["fitness"]) <= KICK_TOL["dist_forward"]
 
 
 @pytest.mark.slow

@@ -108,6 +108,10 @@ class BuildOptions:
     robot_robot: bool = True  # capsule bumpers between robots (torso, legs)
     floor_friction: float = 1.0
     ball_rolling_friction: float = 0.0005  # m, rolling resistance of the ball on the floor
+    # impedance of the ball-floor contact at zero penetration (rising to 0.95 over 2 mm): at
+    # MuJoCo's default 0.9 a resting ball keeps hopping (+-0.05 m/s forever, in C and MJX),
+    # which reads as touches; 0.5 lets it settle and leaves the drop bounce unchanged
+    ball_floor_impedance: float = 0.5
     goal_colliders: bool = True  # goal posts and bar collide with the ball (capsules; not the robot)
 
 
