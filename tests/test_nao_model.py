@@ -185,7 +185,8 @@ def test_contact_pairs_no_self_collision():
         if n1.startswith(("r0_", "r1_")):
             assert n1[:3] != n2[:3], (n1, n2)
     one = build_model(0, with_ball=True)
-    # 13 colliders against floor and ball, plus ball-floor
-    assert one.npair == 13 + 13 + 1
+    # 13 colliders against floor and ball, plus ball-floor and ball against the 2 x 3 goal
+    # posts and bars
+    assert one.npair == 13 + 13 + 1 + 6
     assert build_model(4, with_ball=False).npair == 15
     assert build_model(0, with_ball=False, options=BuildOptions(floor_contacts="feet")).npair == 2
