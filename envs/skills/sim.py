@@ -101,9 +101,12 @@ def task_recorder(world: World, with_ball: bool):
     kicks record the ball and its gap to the robot's colliders, getups only the robot."""
     from envs.tasks import common
 
-    if not with_ball:
-        return common.Recorder(None, -1)
-    return common.Recorder(common.BallGap.of(world.m), int(world.sim.L.ball_qadr))
+    key = ("recorder", with_ball)
+    if key not in world._cache:  # one per world, so its jitted record function is reused
+        world._cache[key] = (common.Recorder(common.BallGap.of(world.m),
+                                             int(world.sim.L.ball_qadr))
+                             if with_ball else common.Recorder(None, -1))
+    return world._cache[key]
 
 
 def record(tr: Trace, recorder) -> dict:
