@@ -37,7 +37,7 @@ def kick_path(distance, height=0.0, hit_cycle=20, lateral=0.0):
     z = 0.042 + height * np.sin(np.pi * np.clip(s * 2, 0, 1))
     ball = np.stack([x, lateral * s, z], 1)
     gap = np.full(T, 0.1)
-    gap[hit_cycle - 1:hit_cycle + 1] = 0.0
+    gap[hit_cycle - 1:hit_cycle + 1] = -0.001  # colliders overlap: contact
     return ball, gap
 
 
@@ -79,11 +79,11 @@ def test_touch_task_branches():
     one = measured(ball, gap)
     assert float(kick_fitness("touch", one)) == pytest.approx(10 - 0.3, abs=1e-4)
     gap2 = gap.copy()
-    gap2[80:82] = 0.0  # a second, separate contact: double touch
+    gap2[80:82] = -0.001  # a second, separate contact: double touch
     two = measured(ball, gap2)
     assert int(two["n_touches"]) == 2 and float(kick_fitness("touch", two)) == -1.0
     flicker = gap.copy()
-    flicker[21:24] = [0.01, 0.003, 0.0]  # gap never opens past the release distance
+    flicker[21:24] = [0.01, 0.003, -0.001]  # gap never opens past the release distance
     assert int(measured(ball, flicker)["n_touches"]) == 1
     fallen = np.zeros(T, bool)
     fallen[-1] = True
@@ -180,6 +180,14 @@ def test_measurements_take_numpy_records():
            "fallen": np.zeros(T, bool)}
     m = measure.kick(rec, np.array([0.0, 0.0, 0.042]), SKILL_START)
     assert bool(m["kicked"]) and float(m["dist_forward"]) == pytest.approx(3.0, abs=1e-4)
+
+
+def test_a_foot_hovering_off_the_ball_is_no_touch():
+    ball = np.tile([0.0, 0.0, 0.042], (T, 1))
+    gap = np.full(T, 0.05)
+    gap[20:40] = 0.0005  # within a millimetre, never overlapping, the ball never moves
+    m = measured(ball, gap)
+    assert int(m["n_touches"]) == 0 and float(kick_fitness("touch", m)) == -1.0
 
 
 def test_kickoff_behavior_needs_the_first_touch():

@@ -40,10 +40,10 @@ import jax.numpy as jnp
 from envs import field
 from envs.rollout import CYCLE
 
-TOUCH_GAP = 0.001  # m: closer is contact (a foot hovering a few mm off the ball is no touch)
+TOUCH_GAP = 0.0  # m: colliders overlap, MuJoCo's contact is on (a foot hovering off the ball is no touch)
 RELEASE_GAP = 0.01  # m
 START_CLEARANCE = 0.01  # m: a closer ball at or before the skill's start voids the trial
-TOUCH_DV = 0.05  # m/s: a horizontal speed rise this large near the robot is a contact
+TOUCH_DV = 0.02  # m/s: a horizontal speed rise this large near the robot is a contact
 NEAR_GAP = 0.06  # m: a foot moves up to ~4 cm in one cycle
 MIN_KICK_TRAVEL = 0.1  # m: less is "failed to kick" (as the release's FixedKick task)
 BACKWARD_LIMIT = -0.25  # m: ball ending this far behind its start is a failure too
