@@ -67,14 +67,15 @@ def main(argv=None):
     per_gen = min(runs)
     pop, scen, gens = layer.budget.population, layer.budget.scenarios, layer.budget.generations
     worlds = pop * scen
-    seconds = task.info.get("seconds")
+    cycles = task.info.get("cycles")  # 20 ms agent cycles per trial (a getup: fall + 4 s)
     dt = float(options.get("physics", {}).get("timestep", BuildOptions.timestep))
-    steps = worlds * round(seconds / dt) if seconds else None
+    steps = worlds * round(cycles * 0.02 / dt) if cycles else None
     startup = t_imports + t_build
     out = {
         "layer": a.layer, "device": str(jax.devices()[0].device_kind),
         "xla_flags": os.environ.get("XLA_FLAGS", ""), "physics": options.get("physics", {}),
         "population": pop, "scenarios": scen, "worlds": worlds, "generations": gens,
+        "cycles_per_trial": cycles,
         "imports_s": round(t_imports, 2), "task_build_s": round(t_build, 2),
         "compile_s": round(compile_s, 2), "s_per_generation": round(per_gen, 4),
         "s_per_generation_all": [round(r, 4) for r in runs],

@@ -7,6 +7,10 @@ Compares the curriculum's starting values (the hand-written skills) with each gi
 parameter file (later files override earlier ones, like the team's paramfiles): mean
 fitness and task metrics over ``--scenarios`` scenarios drawn from ``--seed``, a key no
 training run uses unless told to. Prints which device ran it.
+
+``--policy stand`` evaluates the null policy instead of the skills (hold the start pose,
+run no skill): every scenario must score the task's failure value (printed as ``failure``),
+or the task has a loophole. Both policies share one compiled evaluator.
 """
 import argparse
 import contextlib
@@ -30,25 +34,33 @@ def main(argv=None):
     p.add_argument("--physics", default="",
                    help="physics options as in task_options.physics, e.g. iterations=1,"
                         "floor_contacts=legs (docs/benchmarks.md)")
+    p.add_argument("--policy", choices=("skill", "stand"), default="skill",
+                   help="skill: the parameter vectors' skills; stand: the null policy")
     p.add_argument("--json", action="store_true")
     a = p.parse_args(argv)
     with contextlib.redirect_stdout(io.StringIO()):
         import jax
         import jax.numpy as jnp
         import numpy as np
-    cur, _, options, task = build_layer(a.curriculum, a.layer, physics=a.physics,
+    cur, layer, options, task = build_layer(a.curriculum, a.layer, physics=a.physics,
                                         body_type=a.body_type, scenarios=a.scenarios)
     reg = cur.registry
     thetas = {"start": reg.defaults}
     if a.params:
         thetas["learned"] = reg.read_param_files(a.params)
-    ev = jax.jit(jax.vmap(task.evaluate, in_axes=(0, None)))
+    if a.policy == "stand" and "failure" not in task.info:
+        raise SystemExit(f"error: task {layer.task!r} has no null policy")
+    if "failure" in task.info:
+        ev = jax.jit(jax.vmap(task.evaluate, in_axes=(0, None, None)))
+        args = (jnp.asarray(a.policy == "skill"),)
+    else:
+        ev, args = jax.jit(jax.vmap(task.evaluate, in_axes=(0, None))), ()
     t0 = time.perf_counter()
     f, m = ev(jnp.asarray(np.stack(list(thetas.values())), jnp.float32),
-              jax.random.PRNGKey(a.seed))
+              jax.random.PRNGKey(a.seed), *args)
     f = np.asarray(f)
-    out = {"layer": a.layer, "scenarios": a.scenarios, "seed": a.seed,
-           "physics": options.get("physics", {}),
+    out = {"layer": a.layer, "scenarios": a.scenarios, "seed": a.seed, "policy": a.policy,
+           "failure": task.info.get("failure"), "physics": options.get("physics", {}),
            "device": str(jax.devices()[0].device_kind), "seconds": time.perf_counter() - t0}
     for i, name in enumerate(thetas):
         out[name] = {"fitness": float(f[i]), **{k: float(np.asarray(v)[i]) for k, v in m.items()}}
