@@ -25,11 +25,11 @@ import dataclasses
 import importlib
 import inspect
 import typing
-from collections.abc import Mapping
-from typing import Any, Callable
+from collections.abc import Callable, Mapping
+from typing import Any
 
 _FACTORIES: dict[str, Callable] = {}
-_DECLS: dict[str, "TaskDecl"] = {}
+_DECLS: dict[str, TaskDecl] = {}
 _BLOCK_PROVIDERS: list[Callable] = []
 _DEFAULTS: dict[str, Callable[[], dict]] = {}
 

@@ -7,8 +7,9 @@ import numpy as np
 import pytest
 
 from envs.rollout import CYCLE
-from envs.tasks import fitness as F, measure
+from envs.tasks import fitness as F
 from envs.tasks import kick as K
+from envs.tasks import measure
 
 FITNESS = {"touch": K.touch_fitness, "kickoff": K.kickoff_fitness, "fast": K.fast_fitness,
            "long": K.long_fitness, "high": K.high_fitness, "low": K.low_fitness}

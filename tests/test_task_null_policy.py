@@ -15,11 +15,16 @@ from oll import tasks
 from oll.curriculum import Curriculum
 
 CUR = "configs/curriculum/oll2014.yaml"
+
+
+def _load(path):
+    with open(path) as f:
+        return yaml.safe_load(f)
 DECLARED = sorted(tasks.declarations())
 
 
 def _curriculum(scenarios=2):
-    spec = yaml.safe_load(open(CUR))
+    spec = _load(CUR)
     spec["layers"] = [dict(l, scenarios=scenarios) for l in spec["layers"]]
     return Curriculum.from_dict(spec, blocks=tasks.provided_blocks(list(spec["blocks"])))
 

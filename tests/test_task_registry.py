@@ -12,6 +12,11 @@ from oll.curriculum import Curriculum
 CUR = "configs/curriculum/oll2014.yaml"
 
 
+def _load(path):
+    with open(path) as f:
+        return yaml.safe_load(f)
+
+
 def test_resolved_config_is_flat_json_with_defaults_and_builds_nothing():
     from envs.tasks import common
 
@@ -47,9 +52,9 @@ def test_bad_options_name_the_task_and_its_fields():
 
 
 def test_every_declared_task_opens_blocks_of_the_curriculum():
-    spec = yaml.safe_load(open(CUR))
+    spec = _load(CUR)
     used = {l["task"]: l for l in spec["layers"]}
-    for name, decl in tasks.declarations().items():
+    for name in tasks.declarations():
         cfg = tasks.configure(name)
         assert set(cfg.blocks()) <= set(spec["blocks"]), name
         assert set(cfg.blocks()) <= set(used[name].get("open", [])), name
@@ -58,7 +63,7 @@ def test_every_declared_task_opens_blocks_of_the_curriculum():
 def test_walk_blocks_get_real_bounds_and_kick_offsets_are_capped():
     from envs import walk
 
-    spec = yaml.safe_load(open(CUR))
+    spec = _load(CUR)
     cur = Curriculum.from_dict(spec, blocks=tasks.provided_blocks(list(spec["blocks"])))
     reg = cur.registry
     lo, hi, sc = walk.walk_bounds(0)

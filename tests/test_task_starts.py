@@ -14,13 +14,18 @@ from oll import tasks
 from oll.curriculum import Curriculum
 
 CUR = "configs/curriculum/oll2014.yaml"
+
+
+def _load(path):
+    with open(path) as f:
+        return yaml.safe_load(f)
 KICKS = ["KickOff_Touch_Primitive", "KickOff_Kick_Primitive", "Kick_Fast_Primitive",
          "Kick_Long_Primitive", "Kick_High_Primitive", "Kick_Low_Primitive"]
 
 
 @pytest.fixture(scope="module")
 def cur():
-    spec = yaml.safe_load(open(CUR))
+    spec = _load(CUR)
     return Curriculum.from_dict(spec, blocks=tasks.provided_blocks(list(spec["blocks"])))
 
 

@@ -45,7 +45,7 @@ def skill_blocks(names, body_type=0):
             library_files(skill, body_type)
         except (FileNotFoundError, OSError, KeyError, ValueError):
             continue  # skill not written yet: the curriculum's generic block stays
-        base = block[:-4] if block.endswith("_pos") else block
+        base = block.removesuffix("_pos")
         for b in load_skill(skill, body_type).to_blocks(skill):
             target = b.name.replace(skill, base, 1)
             if target != block:

@@ -31,7 +31,8 @@ import jax
 import jax.numpy as jnp
 
 from envs.rollout import CYCLE
-from envs.tasks import common, fitness as F, measure, starts
+from envs.tasks import common, measure, starts
+from envs.tasks import fitness as F
 from envs.tasks.base import RobotTaskConfig
 from envs.tasks.kick import settled_stand
 from oll import tasks
@@ -88,7 +89,7 @@ def build_getup(curriculum, layer, cfg: GetupConfig):
     stand_q = jnp.asarray(settled_stand(m, cfg.body_type), jnp.float32)
     lying = jnp.asarray(lying_joint_pose(cfg.body_type), jnp.float32)
     cols = starts.Colliders.of(m)
-    n_cycles = int(round((cfg.max_fall + cfg.window) / CYCLE))
+    n_cycles = round((cfg.max_fall + cfg.window) / CYCLE)
     jn, spread, tilt = (math.radians(cfg.joint_noise_deg), math.radians(cfg.push_spread_deg),
                         math.radians(cfg.tilt_deg))
     back = 0.0 if cfg.face_down else math.pi

@@ -22,7 +22,8 @@ import numpy as np
 
 from envs import field
 from envs.rollout import CYCLE
-from envs.tasks import common, fitness as F, measure, starts
+from envs.tasks import common, measure, starts
+from envs.tasks import fitness as F
 from envs.tasks.base import RobotTaskConfig
 from oll import tasks
 
@@ -75,7 +76,7 @@ def settled_stand(m, body_type: int, seconds: float = 1.0) -> np.ndarray:
     sim = CSim(m)
     pose = stand_pose(body_type)
     sim.beam(np.zeros((1, 3)), joint_q=pose[None], ball=np.array([8.0, 8.0, 0.042]))
-    for _ in range(int(round(seconds / CYCLE))):
+    for _ in range(round(seconds / CYCLE)):
         sim.step(pose)
     return np.array(sim.d.qpos)
 
@@ -98,7 +99,7 @@ def build_kick(curriculum, layer, cfg: KickConfig, fitness, name: str):
     stand_q = jnp.asarray(settled_stand(m, cfg.body_type), jnp.float32)
     gap = common.BallGap.of(m)
     ball0 = jnp.array([cfg.ball[0], cfg.ball[1], field.BALL_RADIUS])
-    n_cycles = int(round((cfg.settle + cfg.seconds) / CYCLE))
+    n_cycles = round((cfg.settle + cfg.seconds) / CYCLE)
     noise = (cfg.beam_xy_noise, math.radians(cfg.beam_yaw_noise_deg),
              math.radians(cfg.joint_noise_deg))
 
