@@ -88,9 +88,11 @@ STAND_ACCEL = (0.0, 0.0, 9.81)  # what the smoothed accelerometer reads standing
 
 
 def fall_detected(accel_s):
-    """The release's fall rule on the smoothed accelerometer (torso frame, MuJoCo axes: x
-    forward, y left): face down x < -7.5, on the back x > 6.5, on a side |y| > 6.5 m/s^2."""
-    return (accel_s[..., 0] < -7.5) | (accel_s[..., 0] > 6.5) | (jnp.abs(accel_s[..., 1]) > 6.5)
+    """The release's fall rule (``envs.nao.obs.accel_fallen``: face down x < -7.5, on the back
+    x > 6.5, on a side |y| > 6.5 m/s^2) on the smoothed accelerometer."""
+    from envs.nao.obs import accel_fallen
+
+    return accel_fallen(accel_s)
 
 
 @struct.dataclass

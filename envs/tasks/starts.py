@@ -129,15 +129,13 @@ class Colliders:
                    np.array(m.geom_size[soles]))
 
     def lowest(self, geom_xpos, geom_xmat):
-        """Lowest world z of any collider."""
-        R = geom_xmat[self.geoms].reshape(-1, 3, 3)
-        size = jnp.asarray(self.sizes)
-        box = jnp.sum(jnp.abs(R[:, 2, :]) * size, axis=-1)
-        cap = size[:, 0] + jnp.abs(R[:, 2, 2]) * size[:, 1]
-        t = jnp.asarray(self.types)
-        ext = jnp.where(t == int(mujoco.mjtGeom.mjGEOM_BOX), box,
-                        jnp.where(t == int(mujoco.mjtGeom.mjGEOM_SPHERE), size[:, 0], cap))
-        return jnp.min(geom_xpos[self.geoms, 2] - ext)
+        """Lowest world z of any collider (``envs.nao.geometry.lowest_z``)."""
+        from envs.nao.geometry import lowest_z
+
+        sizes = jnp.zeros((int(self.geoms.max()) + 1, 3)).at[self.geoms].set(self.sizes)
+        types = np.zeros(int(self.geoms.max()) + 1, int)
+        types[self.geoms] = self.types
+        return lowest_z(geom_xpos, geom_xmat, sizes, types, self.geoms)
 
     def sole_corners(self, geom_xpos, geom_xmat):
         """(N, 3) world corners of the sole boxes."""
