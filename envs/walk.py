@@ -555,17 +555,12 @@ def _step(eng: WalkEngine, p: WalkParams, s: WalkState, command, sensors):
 # parameter sets: files, defaults, bounds, scales
 
 def _read_param_file(path) -> dict:
-    out = {}
-    with open(path) as fh:
-        for line in fh:
-            line = line.split("#", 1)[0].strip()
-            if not line:
-                continue
-            parts = line.split()
-            if len(parts) != 2:
-                raise ValueError(f"{path}: bad line {line!r}")
-            out[parts[0]] = float(parts[1])
-    return out
+    """``{name: value}`` of a walk parameter file, through the project's one reader (missing,
+    binary or non-UTF-8 files, a repeated name and non-finite values are errors naming
+    file:line)."""
+    from oll.params import read_param_lines
+
+    return {line.name: line.value for line in read_param_lines(path)}
 
 
 def param_file(body_type: int) -> str:

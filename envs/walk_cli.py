@@ -214,12 +214,22 @@ def main(argv=None) -> int:
 
     d = walk.walk_param_dict(args.body_type, args.set)
     if args.params:
-        extra = walk._read_param_file(args.params)
+        import difflib
+
+        from oll.params import ParamError
+
+        try:
+            extra = walk._read_param_file(args.params)
+        except ParamError as e:
+            print(f"error: {e}", file=sys.stderr)
+            return 2
         pre = walk.SET_PREFIXES.get(args.set, "")
         for k, v in extra.items():
             k = k[len(pre):] if pre and k.startswith(pre) else k
             if k not in walk.ALL_PARAM_NAMES:
-                print(f"unknown walk parameter {k!r} in {args.params}", file=sys.stderr)
+                close = difflib.get_close_matches(k, walk.ALL_PARAM_NAMES, n=3)
+                print(f"error: unknown walk parameter {k!r} in {args.params}"
+                      + (f" (closest: {', '.join(close)})" if close else ""), file=sys.stderr)
                 return 2
             d[k] = v
     params = walk.WalkParams.from_dict(d)

@@ -179,3 +179,18 @@ def test_evaluate_cli_json():
     for k in ("distance", "mean_velocity", "falls", "mean_com_error_mm"):
         assert k in res
     assert res["falls"] == 0 and res["mean_velocity"][0] > 0.1
+
+
+@pytest.mark.parametrize("text, match", [
+    ("walk_height\t0.2\nwalk_height\t0.3\n", r":2:1: .*walk_height.* (twice|again|more than once)"),
+    ("walk_height\tnan\n", r":1:.*finite"),
+])
+def test_walk_param_files_use_the_one_reader(tmp_path, text, match):
+    """Walk parameter files go through oll.params' reader: a repeated name or a non-finite
+    value is an error naming file:line, not a silent last-wins or NaN gait."""
+    from oll.params import ParamError
+
+    f = tmp_path / "w.txt"
+    f.write_text(text)
+    with pytest.raises(ParamError, match=match):
+        walk._read_param_file(str(f))
