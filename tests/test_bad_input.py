@@ -9,6 +9,7 @@ exit), curriculum files, parameter files (the training registry, the skills' rea
 import hashlib
 import importlib.util
 import os
+import shutil
 import subprocess
 import sys
 
@@ -403,3 +404,74 @@ def test_layer_optimizer_refuses_bad_settings(population, options, fragment):
     with pytest.raises(OptimizerError) as ei:
         LayerOptimizer(problem, lambda theta, key: (theta.sum(), {}), population, options)
     assert fragment in str(ei.value), str(ei.value)
+
+
+# -- run folders (scripts/train.py on a folder that is busy, foreign or broken) -----------
+@pytest.fixture(scope="module")
+def stopped_run(tmp_path_factory, train_script):
+    """A synthetic run stopped after its first checkpoint (4 generations), to copy."""
+    from oll.runner import run_curriculum
+
+    d = tmp_path_factory.mktemp("stopped") / "run"
+    cfg = compose(["budget.generations=8", "checkpoint_every=4"], d)
+    cur = train_script.curriculum_from_cfg(cfg)
+    from omegaconf import OmegaConf
+
+    opt = dict(OmegaConf.to_container(cfg.optimizer, resolve=True), devices=cfg.devices)
+    run_curriculum(cur, str(d), seed=cfg.seed, checkpoint_every=4, progress=False,
+                   tensorboard=False, optimizer=opt, stop_after_generations=4,
+                   files={"config_resolved.yaml": OmegaConf.to_yaml(cfg, resolve=True)})
+    return d
+
+
+def _corrupt_meta(run):
+    for root, _, files in os.walk(run / "checkpoints" / "4" / "meta"):
+        for f in files:
+            with open(os.path.join(root, f), "w") as fh:
+                fh.write("{not json")
+
+
+RUN_CASES = [  # (id, overrides, how the folder is spoiled, error class name, fragment)
+    ("foreign seed", ["seed=1"], None, "CheckpointError", "belongs to another run: seed"),
+    ("foreign budget", ["budget.population=6"], None, "CheckpointError",
+     "belongs to another run: curriculum"),
+    ("foreign optimizer", ["optimizer.bound_penalty=0.5"], None, "CheckpointError",
+     "belongs to another run: optimizer.bound_penalty"),
+    ("no identity", [], lambda run: (run / "run.json").unlink() or
+     shutil.rmtree(run / "checkpoints"), "CheckpointError", "no run.json or checkpoint"),
+    ("corrupt checkpoint", [], lambda run: (run / "run.json").unlink() or _corrupt_meta(run),
+     "CheckpointError", "unreadable"),
+    ("unknown task option", ["+task_options.foo=1"], None, "TaskOptionError", "foo"),
+    ("busy", [], "lock", "RunLockedError", "in use by another training process"),
+]
+
+
+@pytest.mark.parametrize("case", RUN_CASES, ids=[c[0] for c in RUN_CASES])
+def test_train_refuses_a_run_folder_without_writing(train_script, stopped_run, tmp_path,
+                                                    case):
+    """Each refusal is one line, of the expected kind, and leaves every file of the folder
+    (its config_resolved.yaml too) exactly as it was."""
+    import fcntl
+
+    _, overrides, spoil, cls_name, fragment = case
+    run = tmp_path / "run"
+    shutil.copytree(stopped_run, run)
+    if callable(spoil):
+        spoil(run)
+    fd = None
+    if spoil == "lock":  # another process holds the folder (flock is per open file)
+        fd = os.open(run, os.O_RDONLY)
+        fcntl.flock(fd, fcntl.LOCK_EX)
+    before = snapshot(tmp_path)
+    cfg = compose(["budget.generations=8", "checkpoint_every=4", *overrides], run)
+    try:
+        with pytest.raises(SystemExit) as ei:
+            train_script.train(cfg)
+    finally:
+        if fd is not None:
+            os.close(fd)
+    msg = str(ei.value.code)
+    assert msg.startswith("error: ") and "\n" not in msg, msg
+    assert type(ei.value.__cause__).__name__ == cls_name, (type(ei.value.__cause__), msg)
+    assert fragment in msg, msg
+    assert snapshot(tmp_path) == before
