@@ -183,11 +183,6 @@ def ball_in_goal(ball_pos, side: int = 1):
 # beaming (placing robots and the ball)
 
 
-def _yaw_quat(theta, xp=None):
-    """Kept for callers of the old name; the implementation is ``envs.nao.geometry.yaw_quat``."""
-    return yaw_quat(theta)
-
-
 def _set_poses(qpos, L, poses, joint_q, ball, z, xp):
     """qpos with robot r's torso at (x, y, z[r]) facing theta (rad about z), upright, its
     hinges at joint_q[r] (rad, JOINT order), and the ball at `ball` (x, y[, z])."""

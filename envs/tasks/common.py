@@ -21,6 +21,8 @@ import mujoco
 import numpy as np
 from flax import struct
 
+from envs.nao.geometry import quat_mul, yaw_quat
+from envs.nao.obs import accel_fallen
 from envs.rollout import CYCLE, JointCommand, init_state, rollout_world, substeps
 from envs.skills import engine
 
@@ -58,21 +60,6 @@ def _world(body_type, n_robots, with_ball, physics_items):
     return m, mjx.put_model(m)
 
 
-def yaw_quat(yaw):
-    """Rotation by ``yaw`` about z (wxyz), the field module's beam convention."""
-    from envs.field import _yaw_quat
-
-    return _yaw_quat(yaw, jnp)
-
-
-def quat_mul(a, b):
-    w1, x1, y1, z1 = a[..., 0], a[..., 1], a[..., 2], a[..., 3]
-    w2, x2, y2, z2 = b[..., 0], b[..., 1], b[..., 2], b[..., 3]
-    return jnp.stack([w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2, w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
-                      w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2, w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2],
-                     -1)
-
-
 def place_robot(qpos, root_qadr: int, xy, yaw):
     """Move a robot rigidly: its root rotated by ``yaw`` about z (around the origin, where the
     pool state stands) and translated to ``xy``. Joint angles are unchanged."""
@@ -87,14 +74,6 @@ FALL_SMOOTHING = 0.9  # the release's fall detector: accel_s <- K accel_s + (1 -
 STAND_ACCEL = (0.0, 0.0, 9.81)  # what the smoothed accelerometer reads standing
 
 
-def fall_detected(accel_s):
-    """The release's fall rule (``envs.nao.obs.accel_fallen``: face down x < -7.5, on the back
-    x > 6.5, on a side |y| > 6.5 m/s^2) on the smoothed accelerometer."""
-    from envs.nao.obs import accel_fallen
-
-    return accel_fallen(accel_s)
-
-
 @struct.dataclass
 class SkillPolicyState:
     """A trial's policy: hold ``hold`` until the skill's trigger, then run the skill.
@@ -102,7 +81,7 @@ class SkillPolicyState:
     Kicks: the skill starts at the first cycle whose start time is at or after
     ``start_time``. Getups (``on_fall``): the agent detects the fall as the release's agent
     does, on its accelerometer smoothed with ``FALL_SMOOTHING`` (``accel``, starting at the
-    standing reading) passing :func:`fall_detected`'s thresholds (about 0.28 s after a robot
+    standing reading) passing ``envs.nao.obs.accel_fallen``'s thresholds (about 0.28 s after a robot
     lands flat); that opens the scoring window (``detected``). The skill then starts at the
     first cycle the torso turns slower than ``still_rate`` rad/s, or ``max_wait`` s after the
     detection, from the joint angles of that moment. ``run`` False is the null policy: the
@@ -140,7 +119,7 @@ def restart(st: engine.SkillState, q) -> engine.SkillState:
 def skill_policy(params, obs, ps: SkillPolicyState):
     """Hold a pose until the trigger, then run the keyframe skill (pure; vmap-safe)."""
     accel = FALL_SMOOTHING * ps.accel + (1.0 - FALL_SMOOTHING) * obs.accel.reshape(3)
-    new_fall = ps.on_fall & ~ps.detected & fall_detected(accel)
+    new_fall = ps.on_fall & ~ps.detected & accel_fallen(accel)
     detected = ps.detected | new_fall
     detect_time = jnp.where(new_fall, obs.time, ps.detect_time)
     still = jnp.linalg.norm(obs.gyro.reshape(3)) < ps.still_rate

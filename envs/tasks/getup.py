@@ -11,7 +11,7 @@ Trial (the fall is simulated inside it, from a fresh start per scenario):
   pitch and roll tilted by up to +-``tilt_deg``, joint noise) 2 mm above the floor, holding
   that lying pose.
 - the scoring window opens when the agent detects the fall, as the release's agent does
-  (smoothed accelerometer past its thresholds: ``common.fall_detected``): fitness = minus
+  (smoothed accelerometer past its thresholds: ``envs.nao.obs.accel_fallen``): fitness = minus
   the time not standing over the next ``window`` (4) s (``envs.tasks.measure.getup``).
 - the getup skill starts inside the window, at the first cycle the torso turns slower than
   ``still_rate`` (0.5 rad/s), at the latest ``max_wait`` (1) s after the detection, from the

@@ -22,6 +22,7 @@ import jax.numpy as jnp
 import mujoco
 import numpy as np
 
+from envs.nao.geometry import quat_mul, quat_to_mat, yaw_quat
 from envs.tasks import common
 
 LYING_CLEARANCE = 0.002  # m above the floor
@@ -138,13 +139,11 @@ class Colliders:
         return lowest_z(geom_xpos, geom_xmat, sizes, types, self.geoms)
 
     def sole_corners(self, geom_xpos, geom_xmat):
-        """(N, 3) world corners of the sole boxes."""
-        signs = jnp.array([[a, b, c] for a in (-1, 1) for b in (-1, 1) for c in (-1, 1)],
-                          jnp.float32)
-        R = geom_xmat[self.soles].reshape(-1, 3, 3)
-        local = signs[None] * jnp.asarray(self.sole_sizes)[:, None, :]  # (G, 8, 3)
-        return (geom_xpos[self.soles][:, None, :] + jnp.einsum("gij,gkj->gki", R, local)
-                ).reshape(-1, 3)
+        """(N, 3) world corners of the sole boxes (``envs.nao.geometry.box_corners``)."""
+        from envs.nao.geometry import box_corners
+
+        sizes = jnp.zeros((int(self.soles.max()) + 1, 3)).at[self.soles].set(self.sole_sizes)
+        return box_corners(geom_xpos, geom_xmat, sizes, self.soles).reshape(-1, 3)
 
 
 def tipping_velocity(cols: Colliders, d, root: int, root_dof: int, qvel,
@@ -160,16 +159,10 @@ def tipping_velocity(cols: Colliders, d, root: int, root_dof: int, qvel,
     pivot = pivot.at[2].set(jnp.min(c[:, 2]))
     w = speed * jnp.cross(jnp.array([0.0, 0.0, 1.0]), u)  # world frame: tips the top along u
     p = d.qpos[root:root + 3]
-    Rr = _quat_mat(d.qpos[root + 3:root + 7])
+    q = d.qpos[root + 3:root + 7]
+    Rr = quat_to_mat(q / jnp.linalg.norm(q))
     return qvel.at[root_dof:root_dof + 3].set(jnp.cross(w, p - pivot)).at[
         root_dof + 3:root_dof + 6].set(Rr.T @ w)  # free joint: angular velocity in body frame
-
-
-def _quat_mat(q):
-    w, x, y, z = q / jnp.linalg.norm(q)
-    return jnp.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-                      [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-                      [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
 
 
 def _axis_quat(axis, angle):
@@ -180,8 +173,8 @@ def lying_quat(face_down: bool, yaw, tilt_pitch, tilt_roll):
     """Torso orientation lying face down / up after heading ``yaw``, tilted by small extra
     pitch and roll (rad)."""
     pitch = (math.pi / 2 if face_down else -math.pi / 2) + tilt_pitch
-    q = common.quat_mul(common.yaw_quat(yaw), _axis_quat(jnp.array([0.0, 1.0, 0.0]), pitch))
-    return common.quat_mul(q, _axis_quat(jnp.array([1.0, 0.0, 0.0]), tilt_roll))
+    q = quat_mul(yaw_quat(yaw), _axis_quat(jnp.array([0.0, 1.0, 0.0]), pitch))
+    return quat_mul(q, _axis_quat(jnp.array([1.0, 0.0, 0.0]), tilt_roll))
 
 
 def placed_lying(mx, cols: Colliders, base_q, root: int, qadr, lying_pose, face_down: bool,
