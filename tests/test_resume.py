@@ -289,9 +289,8 @@ def test_a_changed_task_default_refuses_the_old_checkpoint(tmp_path, monkeypatch
     declared task's default refuses the old checkpoint, naming the field."""
     from oll import tasks
 
-    name = "test_declared_sub"
-    if name not in tasks._DECLS:
-        tasks.declare(name, _SubConfig(), _declared_sub, failure=None)
+    name = "test_declared_sub"  # for this test only: the registry tests loop over all
+    monkeypatch.setitem(tasks._DECLS, name, tasks.TaskDecl(name, _SubConfig(), _declared_sub))
     spec = {"name": "declared", "layer_defaults": {"population": 8, "scenarios": 1},
             "blocks": {"a": {"size": 4, "lower": -5, "upper": 5, "scale": 0.5}},
             "layers": [{"name": "Sub_A", "id": "L1", "task": name, "open": ["a"],

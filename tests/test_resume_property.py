@@ -110,6 +110,7 @@ def _sigkill_chain(tmp_path, reference, moments):
     assert_same(result, tmp_path, reference)
 
 
+@pytest.mark.slow
 def test_sigkill_at_every_checkpoint(tmp_path, reference):
     """SIGKILL at each of the 7 checkpoints in turn, at a different moment of its writing
     (inside the seeded layer too: generations 20, 24, 28)."""
