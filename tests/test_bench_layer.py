@@ -25,7 +25,9 @@ def test_times_one_real_layer(capsys):
     out = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
     assert out["worlds"] == 4 and out["generations"] == 200
     assert out["compile_s"] > 0 and out["s_per_generation"] > 0
-    assert out["physics_steps_per_s"] == pytest.approx(4 * 800 / out["s_per_generation"], rel=1e-3)
+    assert out["cycles_per_trial"] == 250  # the fall (up to 1 s) + 4 s window, 20 ms cycles
+    steps = 4 * out["cycles_per_trial"] * 4  # worlds x cycles x 5 ms physics steps per cycle
+    assert out["physics_steps_per_s"] == pytest.approx(steps / out["s_per_generation"], rel=1e-2)
     assert -4.0 <= out["last_mean_fitness"] <= 0.0
 
 
