@@ -19,7 +19,6 @@ import jax
 import numpy as np
 import orbax.checkpoint as ocp
 
-
 logging.getLogger("absl").setLevel(logging.WARNING)  # orbax logs every save at INFO
 
 

@@ -141,7 +141,7 @@ def _run_locked(curriculum, run_dir, folder, ckpt, order, identity, theta, seed,
             t_layer = time.perf_counter()
 
             def on_epoch(state, rows, name=name, opt=opt, info=info, layer=layer,
-                         digest=digest):
+                         digest=digest, t_layer=t_layer):
                 nonlocal theta, ran
                 check_search_finite(name, state, opt)
                 history[name].extend(rows)
@@ -184,10 +184,15 @@ def search_digest(opt: LayerOptimizer) -> str:
     frozen base (values learned before it, seeds applied), strategy and population. Stored in
     every checkpoint, so a resumed layer is shown to continue the same search."""
     p = opt.problem
+    return _digest(np.asarray(p.open_idx, np.int64).tobytes(),
+                   np.asarray(p.base, np.float64).tobytes(),
+                   f"{opt.strategy_name}/{opt.population}".encode())
+
+
+def _digest(*parts: bytes) -> str:
     h = hashlib.sha256()
-    h.update(np.asarray(p.open_idx, np.int64).tobytes())
-    h.update(np.asarray(p.base, np.float64).tobytes())
-    h.update(f"{opt.strategy_name}/{opt.population}".encode())
+    for part in parts:
+        h.update(part)
     return h.hexdigest()[:32]
 
 
@@ -232,8 +237,8 @@ def _run_identity(curriculum, seed, layers, optimizer=None, init_theta=None):
                 "optimizer": {k: v for k, v in sorted((optimizer or {}).items())
                               if k != "devices"},
                 "defaults": task_registry.result_defaults(), "tasks": tasks,
-                "init": None if init_theta is None else hashlib.sha256(
-                    np.asarray(init_theta, np.float64).tobytes()).hexdigest()[:32]}
+                "init": None if init_theta is None else _digest(
+                    np.asarray(init_theta, np.float64).tobytes())}
     return order, identity
 
 

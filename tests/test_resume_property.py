@@ -8,8 +8,8 @@ import sys
 
 import numpy as np
 import pytest
-
 import resume_cases as rc
+
 from oll import runner
 from oll.checkpoint import CheckpointError
 
@@ -96,7 +96,7 @@ def _driver(run_dir, *args):
     env = dict(os.environ, PYTHONUNBUFFERED="1")
     return subprocess.run([sys.executable, os.path.join(HERE, "resume_driver.py"),
                            str(run_dir), *map(str, args)], env=env, capture_output=True,
-                          text=True, timeout=600)
+                          text=True, timeout=600, check=False)
 
 
 def _sigkill_chain(tmp_path, reference, moments):
