@@ -72,7 +72,8 @@ class WalkSim:
 
         self.state, tgt = self._step(params, self.state, jnp.asarray(command, jnp.float32),
                                      self.obs)
-        self.obs = self.sim.step(np.asarray(tgt))
+        self.targets = np.asarray(tgt)  # the joint targets sent this cycle
+        self.obs = self.sim.step(self.targets)
         return self.obs
 
 

@@ -142,7 +142,8 @@ def test_getup_back_mjx_and_c_replay_agree():
     from envs.skills import sim as S
     from envs.skills.compiler import load_skill
 
-    cur, layer, task = _layer("GetUp_Back_Primitive", push_share=0.0, tilt_deg=0.0,
+    cur, layer, task = _layer("GetUp_Back_Primitive", push_share=0.0, walk_share=0.0,
+                              tilt_deg=0.0,
                               xy_noise=0.0, joint_noise_deg=0.0)
     reg = cur.registry
     thetas = _candidates(reg, "getup_back", 4, rel=0.02)
@@ -153,9 +154,9 @@ def test_getup_back_mjx_and_c_replay_agree():
     keys = list(GETUP_TOL) + list(GETUP_EXACT)
     runs = []
     for i, theta in enumerate(thetas):
-        q, v, pushed = starts[i]
+        q, v, hold_pose = starts[i]
         tr = S.getup_trial(world, skill, theta[reg.block_slice("getup_back")], cfg,
-                           np.asarray(q), np.asarray(v), bool(pushed))
+                           np.asarray(q), np.asarray(v), np.asarray(hold_pose))
         c = S.getup_metrics(tr, cfg.window)
         mj = {k: float(m[k][i]) for k in keys}
         print(i, "mjx", {k: round(mj[k], 4) for k in keys}, "| c", {k: c[k] for k in keys})

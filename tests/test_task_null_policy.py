@@ -3,7 +3,8 @@ and runs no skill (the null policy) scores the task's failure value in every sce
 the hand-written start skill scores above it on average.
 
 Loops over the registry, so a new task is checked without editing this file. One build and
-one compiled evaluator per task serve both policies (the policy is an input), 2 scenarios.
+one compiled evaluator per task serve both policies (the policy is an input), 2 scenarios
+(getups: 3, one of each kind of start: placed lying, pushed, out of walking).
 """
 import jax
 import jax.numpy as jnp
@@ -35,15 +36,31 @@ def test_every_robot_task_is_declared_with_a_failure_value():
     assert all(tasks.declaration(n).failure is not None for n in DECLARED)
 
 
+def _covering_key(task, n):
+    """A key whose ``n`` scenarios draw every kind of start the task has (getups: placed
+    lying, pushed, out of walking)."""
+    kinds = task.info["start_kinds"]
+    for seed in range(200):
+        key = jax.random.PRNGKey(seed)
+        drawn = {int(task.info["start_kind"](k)) for k in jax.random.split(key, n)}
+        if drawn == set(range(len(kinds))):
+            return key
+    raise AssertionError(f"no key in 200 draws covers {kinds} with {n} scenarios")
+
+
 @pytest.mark.parametrize("task_id", DECLARED)
 def test_null_policy_scores_the_failure_value(task_id):
-    cur = _curriculum()
+    getup = "getup" in task_id  # one scenario of each kind of start
+    cur = _curriculum(3 if getup else 2)
     layer = next(l for l in cur.layers.values() if l.task == task_id)
-    task = tasks.make(task_id, cur, layer, **dict(layer.task_options))
+    opts = dict(layer.task_options)
+    if getup:
+        opts.update(push_share=1 / 3, walk_share=1 / 3)
+    task = tasks.make(task_id, cur, layer, **opts)
     failure = task.info["failure"]
+    key = _covering_key(task, 3) if getup else jax.random.PRNGKey(0)
     ev = jax.jit(jax.vmap(task.evaluate, in_axes=(None, None, 0)))
-    f, m = ev(jnp.asarray(cur.registry.defaults, jnp.float32), jax.random.PRNGKey(0),
-              jnp.array([False, True]))
+    f, m = ev(jnp.asarray(cur.registry.defaults, jnp.float32), key, jnp.array([False, True]))
     f = np.asarray(f)
     lo, hi = np.asarray(m["fitness_min"]), np.asarray(m["fitness_max"])
     assert lo[0] == pytest.approx(failure) and hi[0] == pytest.approx(failure), (task_id, m)

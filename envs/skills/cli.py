@@ -2,6 +2,7 @@
 
     python scripts/evaluate.py getup_front --body-type 0 --json
     python scripts/evaluate.py getup_back --push --json
+    python scripts/evaluate.py getup_front --start walking --walking-state 3 --json
     python scripts/evaluate.py kick_long --video docs/img/skill_kick_long.mp4
 
 MuJoCo C replay of the skill's MJX training task (``envs.skills.sim``): the task's policy,
@@ -9,7 +10,9 @@ per-cycle record and measurement (``envs.tasks.measure``), so the metric names a
 definitions are the ones ``scripts/eval_layer.py`` prints for the task (kicks: fitness,
 kicked, kick_time, dist_forward, ...; getups: fitness, time_not_standing, standing_at_end).
 Getups start as the task's starts without noise: placed lying face down / up 2 mm above the
-floor (``--push``: the settled stand tipped over at ``--push-speed``); the getup starts when
+floor (``--push`` / ``--start pushed``: the settled stand tipped over at ``--push-speed``;
+``--start walking``: a stored walking state, ``envs.tasks.walking_falls``, tipped over on
+top of its motion); the getup starts when
 the robot is fallen and is measured over the task's 4 s from then, then held
 (``standing_after_hold``). Kicks start as the task (settled stand moved to the skill's ball
 offset, pushed back until 1.5 cm clear of the ball, no beam noise), ``--settle`` s (default
@@ -38,9 +41,16 @@ def _parser(skill):
                    help="extra parameter file(s) overriding the defaults (name<TAB>value)")
     p.add_argument("--side", choices=("left", "right"), default="left",
                    help="kicks: which leg (the right one is the REFLECTed skill)")
-    p.add_argument("--push", action="store_true", help="getups: fall from standing (pushed)")
-    p.add_argument("--push-speed", type=float, default=3.75,
-                   help="getups with --push: tipping rate, rad/s (the task samples 2.5-5)")
+    p.add_argument("--push", action="store_true", help="getups: fall from standing (pushed); "
+                   "the same as --start pushed")
+    p.add_argument("--start", choices=("lying", "pushed", "walking"), default=None,
+                   help="getups: placed lying (default), pushed from standing, or pushed "
+                   "out of walking (a stored walking state, --walking-state)")
+    p.add_argument("--walking-state", type=int, default=0,
+                   help="getups with --start walking: which stored walking state")
+    p.add_argument("--push-speed", type=float, default=None,
+                   help="getups: tipping rate, rad/s (default 3.75 pushed, the task samples "
+                   "2.5-5; 2.5 out of walking, the task samples 1-4)")
     p.add_argument("--hold", type=float, default=3.0, help="getups: seconds held after 4 s")
     p.add_argument("--after", type=float, default=None,
                    help="kicks: seconds measured from the kick's start (default: the task's, "
@@ -70,7 +80,7 @@ def _quiet_imports():
 
 def evaluate(skill: str, body_type: int = 0, side: str = "left", param_files=(),
              push: bool = False, hold: float = 3.0, after=None, settle=None, task=None,
-             push_speed: float = 3.75):
+             push_speed=None, start=None, walking_state: int = 0):
     """(metrics dict, trace, world) of one run; kicks: ``after`` / ``settle`` default to the
     task's window and settle time."""
     from .compiler import load_library
@@ -81,10 +91,10 @@ def evaluate(skill: str, body_type: int = 0, side: str = "left", param_files=(),
     skills = load_library(skill, body_type, extra_param_files=param_files)
     names = LIBRARY_SKILLS[skill]
     sk = skills[names[1] if (side == "right" and len(names) > 1) else names[0]]
-    world = S.make_world(body_type, with_ball=True)
+    world = S.make_world(body_type, with_ball=skill not in GETUPS)  # as the tasks' worlds
     if skill in GETUPS:
         met, tr = S.run_getup(world, sk, face_down=GETUPS[skill], push=push, hold=hold,
-                              speed=push_speed)
+                              speed=push_speed, start=start, walking_state=walking_state)
     else:
         met, tr = S.run_kick(world, sk, settle=settle, seconds=after, task=task,
                              skill_name=skill)
@@ -146,7 +156,7 @@ def main(skill, argv=None) -> int:
     with contextlib.redirect_stdout(sys.stderr):
         out, tr, world = evaluate(skill, args.body_type, args.side, args.params, args.push,
                                   args.hold, args.after, args.settle, args.task,
-                                  args.push_speed)
+                                  args.push_speed, args.start, args.walking_state)
         if args.video:
             out["video"] = write_video(world, tr, args.video)
     out["expected_n_params"] = SKILL_PARAM_COUNTS[skill]

@@ -381,23 +381,50 @@ def place_lying_start(world: World, face_down: bool, yaw: float = 0.0) -> np.nda
     return np.array(sim.d.qpos)
 
 
-def getup_trial(world: World, skill: CompiledSkill, theta, cfg, qpos, qvel, pushed: bool,
-                hold: float = 0.0, stand_qpos=None) -> Trace:
-    """Replay one getup trial from a start state (``qpos``, ``qvel``; e.g. the task's own
-    ``sample_start``) as the getup task runs it: the start pose held (the settled stand's
-    angles when ``pushed``, else the lying pose) until the agent detects the fall and the
-    torso is still, then the skill; ``max_fall + window`` s, plus ``hold`` s."""
+def walking_fall_start(world: World, face_down: bool, speed: float = 2.5, index: int = 0,
+                       yaw: float = 0.0):
+    """The getup task's start out of walking without noise: stored walking state ``index``
+    (``envs.tasks.walking_falls``) at the origin, heading ``yaw``, tipped over its stance
+    foot's front (face down) or back edge at ``speed`` rad/s on top of its own motion.
+    Returns (qpos, qvel, hold pose: that moment's joint targets)."""
+    import jax.numpy as jnp
     import mujoco
 
-    from envs.tasks import kick
+    from envs.tasks import starts, walking_falls
+
+    sim, L = world.sim, world.sim.L
+    if L.has_ball:
+        raise ValueError("walking_fall_start: the getup task's world has no ball "
+                         "(make_world(..., with_ball=False))")
+    pool = walking_falls.load(world.body_type, world.m.nq, world.m.nv, L.qadr.size)
+    if not 0 <= index < len(pool["qpos"]):
+        raise ValueError(f"walking state index {index} out of range 0-{len(pool['qpos']) - 1}")
+    root, rdof = int(L.root_qadr.reshape(-1)[0]), int(L.root_dadr.reshape(-1)[0])
+    q, v = starts.place_state(jnp.asarray(pool["qpos"][index]), jnp.asarray(pool["qvel"][index]),
+                              root, rdof, jnp.zeros(2), jnp.float32(yaw))
+    q = np.asarray(q, np.float64)
+    mujoco.mj_resetData(world.m, sim.d)
+    sim.d.qpos[:] = q
+    mujoco.mj_kinematics(world.m, sim.d)
+    cols = world._cache.get("colliders")
+    if cols is None:
+        cols = world._cache["colliders"] = starts.Colliders.of(world.m)
+    heading = yaw + (0.0 if face_down else math.pi)
+    tip = starts.tipping_velocity(cols, sim.d, root, rdof, jnp.zeros(world.m.nv),
+                                  jnp.float32(heading), jnp.float32(speed))
+    return q, np.asarray(v, np.float64) + np.asarray(tip, np.float64), \
+        np.asarray(pool["hold"][index], np.float64)
+
+
+def getup_trial(world: World, skill: CompiledSkill, theta, cfg, qpos, qvel, hold_pose,
+                hold: float = 0.0) -> Trace:
+    """Replay one getup trial from a start state (``qpos``, ``qvel``, ``hold_pose``: e.g.
+    the task's own ``sample_start``) as the getup task runs it: ``hold_pose`` (joint angles)
+    held until the agent detects the fall and the torso is still, then the skill;
+    ``max_fall + window`` s, plus ``hold`` s."""
+    import mujoco
 
     sim = world.sim
-    qadr = sim.L.qadr.reshape(-1)
-    if pushed:  # (settled_stand steps its own data, not the world's)
-        stand = kick.settled_stand(world.m, world.body_type) if stand_qpos is None else stand_qpos
-        hold_q = np.asarray(stand)[qadr]
-    else:
-        hold_q = lying_joint_pose(world.body_type)
     q = np.array(qpos, np.float64)
     if sim.L.has_ball:  # ball out of the way
         q[sim.L.ball_qadr:sim.L.ball_qadr + 3] = [5.0, 5.0, 0.042]
@@ -406,33 +433,51 @@ def getup_trial(world: World, skill: CompiledSkill, theta, cfg, qpos, qvel, push
     mujoco.mj_forward(world.m, sim.d)
     sim._start()
     n = int(round((cfg.max_fall + cfg.window + hold) / CYCLE))
-    return replay(world, skill, theta, n_cycles=n, start_time=math.inf, hold=hold_q,
-                  on_fall=True, still_rate=cfg.still_rate, max_wait=cfg.max_wait)
+    return replay(world, skill, theta, n_cycles=n, start_time=math.inf,
+                  hold=np.asarray(hold_pose, np.float64), on_fall=True,
+                  still_rate=cfg.still_rate, max_wait=cfg.max_wait)
+
+
+GETUP_STARTS = ("lying", "pushed", "walking")
 
 
 def run_getup(world: World, skill: CompiledSkill, theta=None, *, face_down: bool,
-              push: bool = False, speed: float = 3.75, hold: float = 3.0,
-              task: Optional[str] = None) -> tuple:
-    """One trial of the getup task in MuJoCo C, noise-free (:func:`getup_trial`): placed
-    lying (or ``push``:
-    the settled stand tipped over at ``speed`` rad/s); the start pose is held until the
-    agent detects the fall and the torso is still (the task's policy), then the getup runs;
-    measured over the task's window from the detection. The rollout lasts the task's
-    ``max_fall + window`` plus ``hold`` s."""
+              push: bool = False, speed: Optional[float] = None, hold: float = 3.0,
+              task: Optional[str] = None, start: Optional[str] = None,
+              walking_state: int = 0) -> tuple:
+    """One trial of the getup task in MuJoCo C, noise-free (:func:`getup_trial`), from one of
+    its three kinds of start (``start``; ``push`` = ``"pushed"``): ``"lying"`` placed face
+    down / up; ``"pushed"`` the settled stand tipped over at ``speed`` rad/s (default 3.75);
+    ``"walking"`` stored walking state ``walking_state`` tipped over at ``speed`` (default
+    2.5) on top of its motion. The start pose is held until the agent detects the fall and
+    the torso is still (the task's policy), then the getup runs; measured over the task's
+    window from the detection. The rollout lasts the task's ``max_fall + window`` plus
+    ``hold`` s."""
     from envs.tasks import kick
 
+    start = start or ("pushed" if push else "lying")
+    if start not in GETUP_STARTS:
+        raise ValueError(f"unknown getup start {start!r}; known: {', '.join(GETUP_STARTS)}")
     task = task or ("getup_front_primitive" if face_down else "getup_back_primitive")
     cfg = task_config(task, body_type=world.body_type)
     _world_matches(world, cfg)
-    stand_q = kick.settled_stand(world.m, world.body_type)
-    if push:
+    met = {"task": task, "start": {"lying": "placed lying", "pushed": "pushed",
+                                   "walking": "out of walking"}[start]}
+    if start == "pushed":
+        speed = 3.75 if speed is None else speed
+        stand_q = kick.settled_stand(world.m, world.body_type)
         q, v = tip_over(world, face_down, speed, stand_q)
+        hold_pose = np.asarray(stand_q)[world.sim.L.qadr.reshape(-1)]
+    elif start == "walking":
+        speed = 2.5 if speed is None else speed
+        q, v, hold_pose = walking_fall_start(world, face_down, speed, walking_state)
+        met["walking_state"] = walking_state
     else:
-        q, v = place_lying_start(world, face_down), np.zeros(world.m.nv)
-    tr = getup_trial(world, skill, theta, cfg, q, v, push, hold=hold, stand_qpos=stand_q)
-    met = {"task": task, "start": "pushed" if push else "placed lying"}
-    if push:
+        q, v, hold_pose = place_lying_start(world, face_down), np.zeros(world.m.nv), \
+            lying_joint_pose(world.body_type)
+    if start != "lying":
         met["push_speed"] = speed
+    tr = getup_trial(world, skill, theta, cfg, q, v, hold_pose, hold=hold)
     met.update(getup_metrics(tr, cfg.window))
     return met, tr
 

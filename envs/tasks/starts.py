@@ -10,7 +10,9 @@ Every start is physically valid by construction:
   standing robot is tipped over its support edge (a rigid rotation of the whole standing
   robot, ``speed`` rad/s about the horizontal axis normal to the push direction, pivoting on
   the sole corners furthest along it), or the robot is placed lying face down / up with its
-  lowest collider 2 mm above the floor, a random heading and a random tilt.
+  lowest collider 2 mm above the floor, a random heading and a random tilt, or a stored
+  mid-stride walking state (``envs.tasks.walking_falls``) is placed (:func:`place_state`)
+  and tipped over on top of its own motion.
 """
 from __future__ import annotations
 
@@ -163,6 +165,17 @@ def tipping_velocity(cols: Colliders, d, root: int, root_dof: int, qvel,
     Rr = quat_to_mat(q / jnp.linalg.norm(q))
     return qvel.at[root_dof:root_dof + 3].set(jnp.cross(w, p - pivot)).at[
         root_dof + 3:root_dof + 6].set(Rr.T @ w)  # free joint: angular velocity in body frame
+
+
+def place_state(qpos, qvel, root: int, root_dof: int, xy, yaw):
+    """A heading-relative state (root at x = y = 0, yaw 0) moved to ``xy`` and turned by
+    ``yaw``: the root pose and its world-frame linear velocity turn together (the free
+    joint's angular velocity is in the body frame)."""
+    c, s = jnp.cos(yaw), jnp.sin(yaw)
+    v = qvel[root_dof:root_dof + 2]
+    qvel = qvel.at[root_dof:root_dof + 2].set(jnp.array([c * v[0] - s * v[1],
+                                                         s * v[0] + c * v[1]]))
+    return common.place_robot(qpos, root, xy, yaw), qvel
 
 
 def _axis_quat(axis, angle):
