@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# The issue-15 getup reruns under the new start distribution (pushed, out of walking, placed
+# lying), one layer at a time alone on the card, within one deadline:
+#   bash results/reruns_2026-12-16/gpu_getups.sh SECONDS
+# Each layer: 200 generations x 150 x 4 scenarios (run folder runs/reruns16/<layer>,
+# checkpoints every 10 generations, resumed on the next call when carried back), then a
+# held-out evaluation on 64 scenarios with seed 20261215. Everything goes to
+# $OUT/getups_run.tgz.
+set -u
+deadline=$(( $(date +%s) + ${1:-540} ))
+root=runs/reruns16
+mkdir -p "$root"
+export PYTHONUNBUFFERED=1
+nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader | tee "$OUT/card.txt"
+for layer in ${LAYERS:-GetUp_Front_Primitive GetUp_Back_Primitive}; do
+  if [ "$(cat "$root/$layer.rc" 2>/dev/null)" != 0 ]; then
+    left=$(( deadline - $(date +%s) - 15 ))
+    [ "$left" -lt 60 ] && break
+    timeout -s KILL "$left" /usr/bin/time -f %e_s_wall -a -o "$root/$layer.time" \
+      python3 scripts/train.py curriculum=oll2014 "layers=[$layer]" budget.scenarios=4 \
+      checkpoint_every=10 progress=false tensorboard=false run_dir="$root/$layer" \
+      >>"$root/$layer.log" 2>&1
+    echo $? >"$root/$layer.rc"
+    echo "== $layer rc=$(cat "$root/$layer.rc")"; tail -2 "$root/$layer.log"
+  fi
+  if [ "$(cat "$root/$layer.rc")" = 0 ] && [ ! -s "$root/$layer.eval.json" ]; then
+    left=$(( deadline - $(date +%s) - 10 ))
+    [ "$left" -lt 40 ] && break
+    timeout -s KILL "$left" python3 scripts/eval_layer.py --layer "$layer" --scenarios 64 \
+      --seed 20261215 --params "$root/$layer/params/$layer.txt" --json \
+      > "$root/$layer.eval.json" 2> "$root/$layer.eval.err" || rm -f "$root/$layer.eval.json"
+    tail -c 400 "$root/$layer.eval.json" 2>/dev/null; echo
+  fi
+done
+tar czf "$OUT/getups_run.tgz" "$root"
