@@ -16,11 +16,14 @@ for layer in ${LAYERS:-GetUp_Front_Primitive GetUp_Back_Primitive}; do
   if [ "$(cat "$root/$layer.rc" 2>/dev/null)" != 0 ]; then
     left=$(( deadline - $(date +%s) - 15 ))
     [ "$left" -lt 60 ] && break
-    timeout -s KILL "$left" /usr/bin/time -f %e_s_wall -a -o "$root/$layer.time" \
+    timer=""; [ -x /usr/bin/time ] && timer="/usr/bin/time -f %e_s_wall -a -o $root/$layer.time"
+    t0=$(date +%s)
+    timeout -s KILL "$left" $timer \
       python3 scripts/train.py curriculum=oll2014 "layers=[$layer]" budget.scenarios=4 \
       checkpoint_every=10 progress=false tensorboard=false run_dir="$root/$layer" \
       >>"$root/$layer.log" 2>&1
     echo $? >"$root/$layer.rc"
+    echo "$(( $(date +%s) - t0 ))_s_this_call" >>"$root/$layer.time"
     echo "== $layer rc=$(cat "$root/$layer.rc")"; tail -2 "$root/$layer.log"
   fi
   if [ "$(cat "$root/$layer.rc")" = 0 ] && [ ! -s "$root/$layer.eval.json" ]; then
