@@ -1,25 +1,31 @@
 #!/usr/bin/env bash
-# The issue-15 getup reruns under the new start distribution (pushed, out of walking, placed
-# lying), one layer at a time alone on the card, within one deadline:
-#   bash results/reruns_2026-12-16/gpu_getups.sh SECONDS
-# Each layer: 200 generations x 150 x 4 scenarios (run folder runs/reruns16/<layer>,
-# checkpoints every 10 generations, resumed on the next call when carried back), then a
-# held-out evaluation on 64 scenarios with seed 20261215. Everything goes to
-# $OUT/getups_run.tgz.
+# The issue-15 reruns still to do, one layer at a time alone on the card, within one
+# deadline, resumable across calls:
+#   bash results/reruns_2026-12-16/gpu_reruns.sh SECONDS
+# GetUp_Front and GetUp_Back start fresh under the new start distribution (pushed, out of
+# walking, placed lying): 200 generations x 150 x 4 scenarios. Kick_Long resumes its
+# 2026-12-15 checkpoint (results/reruns_2026-12-15/partial): 300 x 150 x 2. Run folders:
+# runs/reruns16/<layer> (checkpoints every 10 generations; carry the folder back to go on).
+# A finished layer is evaluated held out: 64 scenarios, seed 20261215. Everything goes to
+# $OUT/reruns16.tgz.
 set -u
 deadline=$(( $(date +%s) + ${1:-540} ))
 root=runs/reruns16
 mkdir -p "$root"
 export PYTHONUNBUFFERED=1
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader | tee "$OUT/card.txt"
-for layer in ${LAYERS:-GetUp_Front_Primitive GetUp_Back_Primitive}; do
+if [ ! -d "$root/Kick_Long_Primitive" ]; then
+  cp -r results/reruns_2026-12-15/partial/Kick_Long_Primitive "$root/"
+fi
+for spec in ${LAYERS:-GetUp_Front_Primitive:4 GetUp_Back_Primitive:4 Kick_Long_Primitive:2}; do
+  layer=${spec%%:*}; scen=${spec##*:}
   if [ "$(cat "$root/$layer.rc" 2>/dev/null)" != 0 ]; then
     left=$(( deadline - $(date +%s) - 15 ))
     [ "$left" -lt 60 ] && break
     timer=""; [ -x /usr/bin/time ] && timer="/usr/bin/time -f %e_s_wall -a -o $root/$layer.time"
     t0=$(date +%s)
     timeout -s KILL "$left" $timer \
-      python3 scripts/train.py curriculum=oll2014 "layers=[$layer]" budget.scenarios=4 \
+      python3 scripts/train.py curriculum=oll2014 "layers=[$layer]" budget.scenarios="$scen" \
       checkpoint_every=10 progress=false tensorboard=false run_dir="$root/$layer" \
       >>"$root/$layer.log" 2>&1
     echo $? >"$root/$layer.rc"
@@ -32,7 +38,8 @@ for layer in ${LAYERS:-GetUp_Front_Primitive GetUp_Back_Primitive}; do
     timeout -s KILL "$left" python3 scripts/eval_layer.py --layer "$layer" --scenarios 64 \
       --seed 20261215 --params "$root/$layer/params/$layer.txt" --json \
       > "$root/$layer.eval.json" 2> "$root/$layer.eval.err" || rm -f "$root/$layer.eval.json"
-    tail -c 400 "$root/$layer.eval.json" 2>/dev/null; echo
+    tail -c 300 "$root/$layer.eval.json" 2>/dev/null; echo
   fi
 done
-tar czf "$OUT/getups_run.tgz" "$root"
+tar czf "$OUT/reruns16.tgz" "$root"
+ls -la "$root"
