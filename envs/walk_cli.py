@@ -200,7 +200,13 @@ def main(argv=None) -> int:
     ap.add_argument("--seconds", type=float, default=20.0)
     ap.add_argument("--settle", type=float, default=1.0, help="standing time before walking")
     ap.add_argument("--set", default="default", help="parameter set (default, sprint, ...)")
-    ap.add_argument("--params", default=None, help="parameter file overriding the set's values")
+    ap.add_argument("--params", default=None,
+                    help="parameter file overriding the set's values: the release's names "
+                    "(utwalk_phase_length), plain names, or a run's registry names "
+                    "(walk_goto.phase_length: the block of --set; other blocks are skipped)")
+    ap.add_argument("--tie-step-xy", choices=("auto", "on", "off"), default="auto",
+                    help="max_step_size_y = max_step_size_x, as the walk tasks learn it "
+                    "(auto: on when --params gave a registry walk block)")
     ap.add_argument("--json", action="store_true", help="print one JSON object")
     ap.add_argument("--video", default=None, help="write a clip (.mp4 or .gif)")
     ap.add_argument("--fps", type=int, default=25)
@@ -224,8 +230,17 @@ def main(argv=None) -> int:
         except ParamError as e:
             print(f"error: {e}", file=sys.stderr)
             return 2
+        from envs.tasks.blocks import WALK_BLOCKS
+
         pre = walk.SET_PREFIXES.get(args.set, "")
+        mine = [b for b, which in WALK_BLOCKS.items() if which == args.set]
+        from_registry = False
         for k, v in extra.items():
+            if "." in k:  # a run's registry name: block.parameter
+                block, k = k.split(".", 1)
+                if block not in mine:
+                    continue
+                from_registry = True
             k = k[len(pre):] if pre and k.startswith(pre) else k
             if k not in walk.ALL_PARAM_NAMES:
                 close = difflib.get_close_matches(k, walk.ALL_PARAM_NAMES, n=3)
@@ -233,6 +248,10 @@ def main(argv=None) -> int:
                       + (f" (closest: {', '.join(close)})" if close else ""), file=sys.stderr)
                 return 2
             d[k] = v
+        if args.tie_step_xy == "auto" and from_registry:
+            d["max_step_size_y"] = d["max_step_size_x"]
+    if args.tie_step_xy == "on":
+        d["max_step_size_y"] = d["max_step_size_x"]
     params = walk.WalkParams.from_dict(d)
 
     frames = renderer = camera = None

@@ -27,6 +27,11 @@ ARTICLE_COUNTS = {
 }
 
 
+# Walk layers whose max_step_size_y is not searched: the task ties it to max_step_size_x
+# (Appendix A, H2,1: "learned as a single value"; Walk_Sprint is seeded from that set).
+TIED_STEP_XY = {"Walk_GoToTarget", "Walk_Sprint"}
+
+
 def base(**joint):
     return {
         "name": "t", "layer_defaults": {"population": 8},
@@ -54,7 +59,7 @@ def test_oll2014_matches_appendix_a():
     for name, d in by.items():
         assert d["paradigms"] == ARTICLE_LABELS.get(name, ["SLL"]), name
         if name in ARTICLE_COUNTS:
-            assert d["open_count"] == ARTICLE_COUNTS[name], name
+            assert d["open_count"] == ARTICLE_COUNTS[name] - (name in TIED_STEP_XY), name
     assert by["Walk_ApproachToKick"]["open_count"] > 27  # 27 walk + approach parameters
     assert by["Kick_Long_Primitive"]["seeds_from"] == ["KickOff_Kick_Primitive"]
     assert by["Kick_High_Primitive"]["seeds_from"] == ["Kick_Long_Primitive"]

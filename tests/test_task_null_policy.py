@@ -32,7 +32,7 @@ def _curriculum(scenarios=2):
 
 def test_every_robot_task_is_declared_with_a_failure_value():
     robot = [n for n in tasks.available() if not n.startswith("synthetic_")]
-    assert sorted(robot) == DECLARED and len(DECLARED) == 8
+    assert sorted(robot) == DECLARED and len(DECLARED) == 10
     assert all(tasks.declaration(n).failure is not None for n in DECLARED)
 
 
@@ -63,5 +63,7 @@ def test_null_policy_scores_the_failure_value(task_id):
     f, m = ev(jnp.asarray(cur.registry.defaults, jnp.float32), key, jnp.array([False, True]))
     f = np.asarray(f)
     lo, hi = np.asarray(m["fitness_min"]), np.asarray(m["fitness_max"])
-    assert lo[0] == pytest.approx(failure) and hi[0] == pytest.approx(failure), (task_id, m)
+    # (walk courses: a standing torso's sway over stop segments, well under a millimetre)
+    assert lo[0] == pytest.approx(failure, abs=1e-3), (task_id, m)
+    assert hi[0] == pytest.approx(failure, abs=1e-3), (task_id, m)
     assert f[1] > failure, (task_id, f, {k: np.asarray(v)[1] for k, v in m.items()})

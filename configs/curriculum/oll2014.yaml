@@ -53,8 +53,12 @@ layers:
   - {name: Kick_Fast_Primitive, id: L1.5, task: kick_fast_primitive,
      open: [kick_fast, kick_fast_pos], generations: 300}
   # layer 2
+  # walk layers: max_step_size_y (index 2) is not searched; the walk tasks tie it to
+  # max_step_size_x (Appendix A, H2,1: one value for both). 14 scenarios = the 14 legs of
+  # configs/courses/gototarget.json.
   - {name: Walk_GoToTarget, id: L2.1, task: walk_goto_target,
-     open: [walk_goto], uses: [GetUp_Front_Primitive, GetUp_Back_Primitive], generations: 300}
+     open: ["walk_goto[0:2]", "walk_goto[3:]"], scenarios: 14,
+     uses: [GetUp_Front_Primitive, GetUp_Back_Primitive], generations: 300}
   - {name: KickOff_Kick_Behavior, id: L2.2, task: kickoff_kick_behavior,
      reopen: [kickoff_touch_pos, kickoff_kick_pos], open: [kickoff_sync],
      uses: [KickOff_Touch_Primitive, KickOff_Kick_Primitive], generations: 100}
@@ -63,7 +67,8 @@ layers:
      seeds: [{from: kickoff_kick, to: kick_long}, {from: kickoff_kick_pos, to: kick_long_pos}]}
   # layer 3
   - {name: Walk_Sprint, id: L3.1, task: walk_sprint,
-     open: [walk_sprint], seeds: [{from: walk_goto, to: walk_sprint}],
+     open: ["walk_sprint[0:2]", "walk_sprint[3:]"], scenarios: 14,
+     seeds: [{from: walk_goto, to: walk_sprint}],
      uses: [Walk_GoToTarget, GetUp_Front_Primitive, GetUp_Back_Primitive], generations: 300}
   - {name: Kick_High_Primitive, id: L3.2, task: kick_high_primitive,
      open: [kick_high, kick_high_pos], generations: 300,
@@ -77,12 +82,12 @@ layers:
   - {name: GetUp_Back_Behavior, id: L4.2, task: getup_back_behavior,
      reopen: [getup_back], uses: [Walk_GoToTarget, Walk_Sprint], generations: 200}
   - {name: Walk_PositionToDribble, id: L4.3, task: walk_position_to_dribble,
-     open: [walk_dribble], seeds: [{from: walk_goto, to: walk_dribble}],
+     open: [walk_dribble], scenarios: 8, seeds: [{from: walk_goto, to: walk_dribble}],
      uses: [Walk_GoToTarget, Walk_Sprint, GetUp_Front_Primitive, GetUp_Back_Primitive],
      generations: 300}
   # layer 5
   - {name: Walk_ApproachToKick, id: L5.1, task: walk_approach_to_kick,
-     open: [walk_approach, approach], seeds: [{from: walk_dribble, to: walk_approach}],
+     open: [walk_approach, approach], scenarios: 8, seeds: [{from: walk_dribble, to: walk_approach}],
      uses: [Walk_GoToTarget, Walk_Sprint, GetUp_Front_Primitive, GetUp_Back_Primitive],
      generations: 300}
   # layer 6

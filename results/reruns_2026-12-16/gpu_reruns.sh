@@ -3,8 +3,9 @@
 # deadline, resumable across calls:
 #   bash results/reruns_2026-12-16/gpu_reruns.sh SECONDS
 # GetUp_Front and GetUp_Back start fresh under the new start distribution (pushed, out of
-# walking, placed lying): 200 generations x 150 x 4 scenarios. Kick_Long resumes its
-# 2026-12-15 checkpoint (results/reruns_2026-12-15/partial): 300 x 150 x 2. Run folders:
+# walking, placed lying): 200 generations x 150 x 4 scenarios; Kick_Long 300 x 150 x 2 (fresh:
+# the 2026-12-15 checkpoint belongs to the curriculum before the walk layers' masks and
+# scenarios changed, and its identity refuses it). Run folders:
 # runs/reruns16/<layer> (checkpoints every 10 generations; carry the folder back to go on).
 # A finished layer is evaluated held out: 64 scenarios, seed 20261215. Everything goes to
 # $OUT/reruns16.tgz.
@@ -14,9 +15,6 @@ root=runs/reruns16
 mkdir -p "$root"
 export PYTHONUNBUFFERED=1
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader | tee "$OUT/card.txt"
-if [ ! -d "$root/Kick_Long_Primitive" ]; then
-  cp -r results/reruns_2026-12-15/partial/Kick_Long_Primitive "$root/"
-fi
 for spec in ${LAYERS:-GetUp_Front_Primitive:4 GetUp_Back_Primitive:4 Kick_Long_Primitive:2}; do
   layer=${spec%%:*}; scen=${spec##*:}
   if [ "$(cat "$root/$layer.rc" 2>/dev/null)" != 0 ]; then
