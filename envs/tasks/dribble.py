@@ -1,0 +1,120 @@
+"""Walk_PositionToDribble (the OLL article's Appendix A L4.3, Appendix C.3: driveBallToGoal2).
+
+Trial: the ball rests near the centre spot (uniform +-``ball_noise`` in x and y); the robot
+stands ``start_dist`` m from it (uniform) in a uniformly random direction, with a random
+heading, in the walk engine's standing pose. After ``settle`` s it dribbles the ball toward
+the opponent's goal (+x) for ``seconds`` (15) s with the walking agent's dribble behaviour
+(``envs.tasks.walking.dribble_target``: line up 0.18 m behind the ball on the ball-goal line,
+then walk through it). The set being learned (the positioning slot) is used within 0.8 m of
+the ball while lining up; Walk_GoToTarget and Walk_Sprint elsewhere; the learned getups after
+a fall.
+
+Fitness: the distance the ball gained toward the goal's centre (m), minus ``fall_penalty``
+(1) if the robot fell. The article gives no value for this penalty; 1 is Walk_ApproachToKick's
+fall penalty: a 15 s dribble gains 1-3 m, so goToTarget's 5 would drown the distance term
+(the hand-tuned sets fall in about a third of these trials, mostly while circling the ball).
+The null policy stands still: the ball never moves, every scenario scores 0.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import jax
+import jax.numpy as jnp
+
+from envs import field
+from envs.nao.obs import fallen
+from envs.rollout import CYCLE, init_state, rollout_world
+from envs.tasks import common, walking
+from oll import tasks
+
+FAILURE = 0.0
+GOAL = (field.HALF_LENGTH, 0.0)  # the opponent goal's centre on its line
+
+
+@dataclasses.dataclass(frozen=True)
+class DribbleConfig(walking.WalkTaskConfig):
+    sets: dict = dataclasses.field(default_factory=lambda: {
+        "default": "walk_goto", "sprint": "walk_sprint", "positioning": "walk_dribble",
+        "approach": ""})
+    tie_step_xy: bool = False  # H4,3: 27 parameters, none tied
+    seconds: float = 15.0  # s dribbling after the settle time
+    ball_noise: float = 1.0  # m, ball position uniform +- about the centre spot
+    start_dist: tuple[float, float] = (0.5, 2.0)  # m, robot from the ball, uniform
+    fall_penalty: float = 1.0  # subtracted once if the robot fell
+
+    def resolve(self):
+        lo, hi = self.start_dist
+        if not 0.3 <= lo <= hi:
+            raise ValueError(f"start_dist must be (low, high) with 0.3 <= low <= high, got "
+                             f"{self.start_dist}")
+        if not (math.isfinite(self.seconds) and self.seconds > 0):
+            raise ValueError(f"seconds must be > 0, got {self.seconds!r}")
+        if not (math.isfinite(self.fall_penalty) and self.fall_penalty >= 0):
+            raise ValueError(f"fall_penalty must be >= 0, got {self.fall_penalty!r}")
+        if not 0 <= self.ball_noise <= 5:
+            raise ValueError(f"ball_noise must be in [0, 5] m, got {self.ball_noise!r}")
+        return super().resolve()
+
+
+def build_dribble(curriculum, layer, cfg: DribbleConfig):
+    parts = walking.WalkParts(curriculum, cfg, with_ball=True)
+    mx, settle = parts.mx, parts.settle
+    n = layer.budget.scenarios
+    n_cycles = settle + round(cfg.seconds / CYCLE)
+    no_course = {"kind": jnp.full((1,), -1, jnp.int32), "target": jnp.zeros((1, 2)),
+                 "start": jnp.zeros((1,), jnp.int32), "end": jnp.zeros((1,), jnp.int32)}
+    goal = jnp.asarray(GOAL, jnp.float32)
+
+    def sample_start(key):
+        """(robot pose (x, y, heading), ball xy) of one scenario."""
+        k = jax.random.split(key, 4)
+        ball = jax.random.uniform(k[0], (2,), minval=-cfg.ball_noise, maxval=cfg.ball_noise)
+        dist = jax.random.uniform(k[1], (), minval=cfg.start_dist[0], maxval=cfg.start_dist[1])
+        bearing = jax.random.uniform(k[2], (), minval=-math.pi, maxval=math.pi)
+        yaw = jax.random.uniform(k[3], (), minval=-parts.heading, maxval=parts.heading)
+        xy = ball + dist * jnp.stack([jnp.cos(bearing), jnp.sin(bearing)])
+        return jnp.concatenate([xy, yaw[None]]), ball
+
+    def make_agent(theta, q0, run=True):
+        front, back = parts.getups(theta, q0)
+        return walking.agent_state(parts.eng, parts.sets(theta), front, back, no_course, settle,
+                                   parts.stand, run, dribble=True, goal=goal)
+
+    def score(rec):
+        ball, down = rec["ball"], rec["fallen"]
+        b0 = ball[settle - 1] if settle > 0 else ball[0]
+        gain = jnp.linalg.norm(b0 - goal) - jnp.linalg.norm(ball[-1] - goal)
+        fell = jnp.any(down[settle:])
+        f = gain - cfg.fall_penalty * fell
+        moved = jnp.sum(jnp.linalg.norm(jnp.diff(ball[settle - 1:], axis=0), axis=-1))
+        return f, {"ball_to_goal": gain, "fell": fell.astype(jnp.float32),
+                   "ball_path": moved, "falls": jnp.sum(
+                       down[settle:] & ~down[settle - 1:-1]).astype(jnp.float32)}
+
+    def record(s):
+        return {"ball": s.obs.ball_pos[:2], "fallen": fallen(s.obs)}
+
+    def one(theta, key, run):
+        pose, ball = sample_start(key)
+        d = field.beam_mjx(mx, parts.d0, pose[None], parts.stand[None], ball)
+        ps = make_agent(theta, d.qpos[parts.qadr], run)
+        _, rec = rollout_world(mx, parts.policy, None, init_state(mx, d, ps), n_cycles,
+                               record=record, n_substeps=parts.n_sub)
+        return score(rec)
+
+    def evaluate(theta, key, run=True):
+        f, met = jax.vmap(one, in_axes=(None, 0, None))(theta, common.scenario_keys(key, n),
+                                                       jnp.asarray(run, bool))
+        out = {k: jnp.mean(v) for k, v in met.items()}
+        out["fitness_min"], out["fitness_max"] = jnp.min(f), jnp.max(f)
+        return jnp.mean(f), out
+
+    info = {"body_type": cfg.body_type, "cycles": n_cycles, "settle_cycles": settle,
+            "failure": FAILURE, "sample_start": sample_start, "make_agent": make_agent,
+            "policy": parts.policy, "score": score, "record": record, "stand": parts.stand}
+    return tasks.Task(layer.task, evaluate, n, info)
+
+
+tasks.declare("walk_position_to_dribble", DribbleConfig(), build_dribble, failure=FAILURE)
