@@ -32,7 +32,7 @@ def _curriculum(scenarios=2):
 
 def test_every_robot_task_is_declared_with_a_failure_value():
     robot = [n for n in tasks.available() if not n.startswith("synthetic_")]
-    assert sorted(robot) == DECLARED and len(DECLARED) == 11
+    assert sorted(robot) == DECLARED and len(DECLARED) == 12
     assert all(tasks.declaration(n).failure is not None for n in DECLARED)
 
 

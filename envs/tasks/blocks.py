@@ -6,7 +6,8 @@ declares only by size (``configs/curriculum/oll2014.yaml``).
   ``x_offset`` upper bound is capped at ``kick.MAX_X_OFFSET`` (a nominal start any closer
   would overlap the ball; beam noise is handled by the start sampler's push-back).
 - walk blocks: the curriculum's walk parameter sets get ``envs.walk``'s hand-tuned values,
-  bounds and scales (27 parameters, the article's count for every body type).
+  bounds and scales (27 parameters, the article's count for every body type);
+- the ``approach`` block: the approach controller's 7 parameters (``APPROACH_SPEC``).
 """
 from __future__ import annotations
 
@@ -71,3 +72,30 @@ def walk_blocks(names, body_type=0):
             spec = walk.walk_param_spec(body_type, which)
             out[block] = ParamBlock.from_dict(block, {k: spec[k] for k in walk.WALK_PARAM_NAMES})
     return out
+
+
+# The approach behaviour's parameters (facts 1.4: the release's defaults; bounds are ours,
+# wide enough for its learned type-0 values). name: (default, lower, upper, scale)
+APPROACH_SPEC = {
+    "turn_dist": (0.25, 0.0, 1.0, 0.05),
+    "buff": (0.05, 0.0, 0.2, 0.01),
+    "est_vel_correction": (0.05, -0.5, 0.5, 0.03),
+    "nav_ball_collision": (0.25, 0.1, 0.6, 0.03),
+    "nav_ball_angle": (40.0, 5.0, 90.0, 5.0),  # deg
+    "max_decel_x": (0.5, 0.05, 3.0, 0.1),
+    "max_decel_y": (0.5, 0.05, 3.0, 0.1),
+}
+
+
+@register_blocks
+def approach_block(names, body_type=0):
+    """The curriculum's ``approach`` block: the approach controller's 7 parameters
+    (``envs.tasks.walking.approach_command``) with real defaults, bounds and scales."""
+    from envs.tasks.walking import APPROACH_PARAMS
+    from oll.params import ParamBlock
+
+    if "approach" not in names:
+        return {}
+    spec = {k: dict(zip(("default", "lower", "upper", "scale"), APPROACH_SPEC[k]))
+            for k in APPROACH_PARAMS}
+    return {"approach": ParamBlock.from_dict("approach", spec)}

@@ -62,6 +62,9 @@ class WalkAgentState:
     hold: jax.Array  # (H,) standing joint targets
     dribble: jax.Array = False  # bool: dribble the ball toward ``goal`` (not the course)
     goal: jax.Array = (0.0, 0.0)  # (2,) world xy
+    approach: jax.Array = False  # bool: approach the kick position behind the ball
+    approach_params: jax.Array = (0.0,) * 7  # APPROACH_PARAMS
+    kick_offset: jax.Array = (0.0, 0.0)  # (2,) m, kick position in the ball-goal frame
     run: jax.Array = True
 
 
@@ -122,10 +125,15 @@ def make_walk_agent(eng: W.WalkEngine, cfg: AgentConfig = AgentConfig()):
         g_drib, h_drib, aligned = dribble_target(pose, ball, jnp.asarray(s.goal))
         cmd_drib, _ = B.go_to_target(pose, g_drib, goto, heading=h_drib)
         cmd_drib = jnp.where(s.cycle >= 0, cmd_drib, jnp.zeros(3))
-        cmd = jnp.where(s.dribble, cmd_drib, cmd_course)
-        g = jnp.where(s.dribble, g_drib, g_course)
-        idx = B.select_walk_set(pose, g, jnp.where(s.dribble, ball, jnp.full(2, 1e3)),
-                                s.dribble & ~aligned, False, goto)
+        cmd_app, g_app = approach_command(pose, obs.torso_vel.reshape(-1)[:2], ball,
+                                          jnp.asarray(s.goal), jnp.asarray(s.approach_params),
+                                          jnp.asarray(s.kick_offset), goto)
+        cmd_app = jnp.where(s.cycle >= 0, cmd_app, jnp.zeros(3))
+        cmd = jnp.where(s.dribble, cmd_drib, jnp.where(s.approach, cmd_app, cmd_course))
+        g = jnp.where(s.dribble, g_drib, jnp.where(s.approach, g_app, g_course))
+        with_ball = s.dribble | s.approach
+        idx = B.select_walk_set(pose, g, jnp.where(with_ball, ball, jnp.full(2, 1e3)),
+                                s.dribble & ~aligned, s.approach, goto)
         ws, q_walk = eng.step(jax.tree.map(lambda x: x[idx], s.sets), s.walk, cmd, obs)
         # -- falls and getups
         walking = s.mode == WALK
@@ -163,7 +171,8 @@ def make_walk_agent(eng: W.WalkEngine, cfg: AgentConfig = AgentConfig()):
 
 
 def agent_state(eng, sets, front, back, course, settle_cycles: int, hold, run=True,
-                dribble=False, goal=(0.0, 0.0)) -> WalkAgentState:
+                dribble=False, goal=(0.0, 0.0), approach=False, approach_params=(0.0,) * 7,
+                kick_offset=(0.0, 0.0)) -> WalkAgentState:
     """A fresh agent state; ``course`` holds one leg's ``kind``, ``target`` (world xy),
     ``start``, ``end`` (course cycles; the course begins after ``settle_cycles``); with
     ``dribble`` the agent dribbles the ball toward ``goal`` instead (``course`` unused)."""
@@ -175,7 +184,8 @@ def agent_state(eng, sets, front, back, course, settle_cycles: int, hold, run=Tr
         kind=jnp.asarray(course["kind"], jnp.int32), target=jnp.asarray(course["target"], f),
         start=jnp.asarray(course["start"], jnp.int32), end=jnp.asarray(course["end"], jnp.int32),
         hold=jnp.asarray(hold, f), dribble=jnp.bool_(dribble), goal=jnp.asarray(goal, f),
-        run=jnp.bool_(run))
+        approach=jnp.bool_(approach), approach_params=jnp.asarray(approach_params, f),
+        kick_offset=jnp.asarray(kick_offset, f), run=jnp.bool_(run))
 
 
 DRIBBLE_BEHIND = 0.18  # m: the positioning point behind the ball (facts 1.1)
@@ -201,6 +211,68 @@ def dribble_target(pose, ball, goal):
     target = jnp.where(aligned, ball + 0.5 * u,
                        jnp.where((along > -0.12) & (jnp.abs(across) < 0.3), side, behind))
     return target, jnp.arctan2(u[1], u[0]), aligned
+
+
+# The approach behaviour's learned parameters (the curriculum's ``approach`` block, facts 1.4)
+APPROACH_PARAMS = ("turn_dist", "buff", "est_vel_correction", "nav_ball_collision",
+                   "nav_ball_angle", "max_decel_x", "max_decel_y")
+APPROACH_MAX_SPEED = (0.8, 0.3)  # m/s, x and y (fixed in the release)
+APPROACH_DIST = 1.0  # m: within this of the ball the approach controller takes over
+
+
+def kick_position(ball, goal, offset):
+    """World xy of the kick position: ``offset`` (x back, y left, m) in the frame whose x
+    axis points from the ball to the goal, and that frame's heading."""
+    to_goal = goal - ball
+    h = jnp.arctan2(to_goal[1], to_goal[0])
+    c, s = jnp.cos(h), jnp.sin(h)
+    return ball + jnp.stack([c * offset[0] - s * offset[1], s * offset[0] + c * offset[1]]), h
+
+
+def approach_command(pose, vel, ball, goal, params, offset, goto: B.GotoConfig):
+    """(walk command, current target) of the approach to the kick position.
+
+    Beyond ``APPROACH_DIST`` of the ball: go-to-target to the kick position. Within it:
+    when the robot is more than ``nav_ball_angle`` (deg) off the ball-goal line behind the
+    ball, not yet ``nav_ball_collision`` behind it, and the straight path would pass within
+    ``nav_ball_collision`` of the ball, it heads for a waypoint that far beside and behind
+    the ball on its own side; otherwise for the kick position. Speeds per axis (robot frame)
+    are those that can still stop in time, sqrt(2 a d) with a = ``max_decel_x`` /
+    ``max_decel_y`` and d the distance less half of ``buff``, capped at
+    ``APPROACH_MAX_SPEED``, after shifting the target by ``est_vel_correction`` times the
+    robot's velocity (overshoot the controller expects); it faces the target beyond
+    ``turn_dist`` and the kick heading within; inside ``buff`` it stops."""
+    turn_dist, buff, k_vel, collide, nav_angle, dx, dy = (params[i] for i in range(7))
+    target, heading = kick_position(ball, goal, offset)
+    u = jnp.stack([jnp.cos(heading), jnp.sin(heading)])
+    rel_ball = pose[:2] - ball
+    dist_ball = jnp.linalg.norm(rel_ball)
+    behind = -rel_ball @ u / jnp.maximum(dist_ball, 1e-6)  # cos of the angle off the line
+    off_line = (behind < jnp.cos(jnp.deg2rad(nav_angle))) & (rel_ball @ u > -jnp.abs(collide))
+    # does the straight path to the target pass the ball closer than ``collide``?
+    seg = target - pose[:2]
+    t = jnp.clip((ball - pose[:2]) @ seg / jnp.maximum(seg @ seg, 1e-9), 0.0, 1.0)
+    blocked = jnp.linalg.norm(pose[:2] + t * seg - ball) < collide
+    n = jnp.stack([-u[1], u[0]])
+    side = jnp.where(rel_ball @ n >= 0, 1.0, -1.0)
+    waypoint = ball + side * jnp.abs(collide) * n - 1.05 * jnp.abs(collide) * u
+    goal_pt = jnp.where(off_line & blocked, waypoint, target)
+    # robot-frame error, corrected for the current velocity
+    c, s = jnp.cos(pose[2]), jnp.sin(pose[2])
+    err_w = goal_pt - pose[:2] - k_vel * vel
+    err = jnp.stack([c * err_w[0] + s * err_w[1], -s * err_w[0] + c * err_w[1]])
+    dist = jnp.linalg.norm(goal_pt - pose[:2])
+    room = jnp.maximum(jnp.abs(err) - 0.5 * jnp.abs(buff), 0.0)
+    decel = jnp.maximum(jnp.abs(jnp.stack([dx, dy])), 1e-3)
+    speed = jnp.minimum(jnp.sqrt(2.0 * decel * room), jnp.asarray(APPROACH_MAX_SPEED))
+    v = jnp.sign(err) * speed
+    face = jnp.where(dist > jnp.abs(turn_dist), jnp.arctan2(err_w[1], err_w[0]), heading)
+    h_err = jnp.arctan2(jnp.sin(face - pose[2]), jnp.cos(face - pose[2]))
+    w = jnp.clip(goto.turn_gain * h_err, -goto.max_turn, goto.max_turn)
+    near = jnp.concatenate([v, w[None]])
+    near = jnp.where((dist < jnp.abs(buff)) & (jnp.abs(h_err) < 0.1), jnp.zeros(3), near)
+    far, _ = B.go_to_target(pose, target, goto, heading=heading)
+    return jnp.where(dist_ball > APPROACH_DIST, far, near), goal_pt
 
 
 # ----------------------------------------------------------------------------------------
