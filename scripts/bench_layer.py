@@ -4,7 +4,7 @@ the start-up and compile time a training run pays before its first generation.
     python scripts/bench_layer.py --layer GetUp_Front_Primitive --population 150 --scenarios 4
     python scripts/bench_layer.py --layer GetUp_Front_Primitive --physics iterations=2 --json
 
-It builds the layer's task (``eval_layer.build_layer``) and its search with the runner's own
+It builds the layer's task (``envs.tasks.build.build_layer``) and its search with the runner's own
 ``_layer_search``, the code ``scripts/train.py`` runs (default optimiser settings; the
 evaluation, which is what costs, is the same), compiles one jitted epoch of ``--every``
 generations ahead of time, runs ``--epochs`` epochs and reports
@@ -46,7 +46,7 @@ def main(argv=None):
 
         from envs.nao.model import BuildOptions
         from oll.runner import _layer_search
-        from scripts.eval_layer import build_layer
+        from envs.tasks.build import build_layer
     t_imports = time.perf_counter() - T_PROCESS
     t0 = time.perf_counter()
     cur, layer, options, task = build_layer(

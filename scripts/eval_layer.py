@@ -8,6 +8,9 @@ parameter file (later files override earlier ones, like the team's paramfiles): 
 fitness and task metrics over ``--scenarios`` scenarios drawn from ``--seed``, a key no
 training run uses unless told to. Prints which device ran it.
 
+``--option key=value`` replaces one of the layer's task options (``--option course=heldout``
+evaluates a walk layer on the held-out course, one scenario per leg).
+
 ``--policy stand`` evaluates the null policy instead of the skills (hold the start pose,
 run no skill): every scenario must score the task's failure value (printed as ``failure``),
 or the task has a loophole. Both policies share one compiled evaluator.
@@ -34,6 +37,8 @@ def main(argv=None):
     p.add_argument("--physics", default="",
                    help="physics options as in task_options.physics, e.g. iterations=1,"
                         "floor_contacts=legs (docs/benchmarks.md)")
+    p.add_argument("--option", action="append", default=[], metavar="KEY=VALUE",
+                   help="a task option over the layer's own, e.g. course=heldout (repeatable)")
     p.add_argument("--policy", choices=("skill", "stand"), default="skill",
                    help="skill: the parameter vectors' skills; stand: the null policy")
     p.add_argument("--json", action="store_true")
@@ -44,8 +49,12 @@ def main(argv=None):
         import numpy as np
     from envs.tasks.build import build_layer
 
+    from envs.tasks.build import parse_option
+
+    extra = dict(parse_option(kv, "--option") for kv in a.option)
     cur, layer, options, task = build_layer(a.curriculum, a.layer, physics=a.physics,
-                                        body_type=a.body_type, scenarios=a.scenarios)
+                                            body_type=a.body_type, task_options=extra,
+                                            scenarios=a.scenarios)
     reg = cur.registry
     thetas = {"start": reg.defaults}
     if a.params:
@@ -63,6 +72,7 @@ def main(argv=None):
     f = np.asarray(f)
     out = {"layer": a.layer, "scenarios": a.scenarios, "seed": a.seed, "policy": a.policy,
            "failure": task.info.get("failure"), "physics": options.get("physics", {}),
+           "options": extra,
            "device": str(jax.devices()[0].device_kind), "seconds": time.perf_counter() - t0}
     for i, name in enumerate(thetas):
         out[name] = {"fitness": float(f[i]), **{k: float(np.asarray(v)[i]) for k, v in m.items()}}

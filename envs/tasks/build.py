@@ -29,16 +29,16 @@ def build_layer(curriculum_path: str, layer_name: str, physics: str = "", body_t
     layer = cur.layers[layer_name]
     options = {"body_type": body_type, **dict(layer.task_options), **dict(task_options or {})}
     if physics:
-        options["physics"] = dict(_option(kv) for kv in physics.split(","))
+        options["physics"] = dict(parse_option(kv, "--physics") for kv in physics.split(","))
     with contextlib.redirect_stdout(io.StringIO()):  # "Failed to import warp"
         task = tasks.make(layer.task, cur, layer, **options)
     return cur, layer, options, task
 
 
-def _option(kv: str):
+def parse_option(kv: str, flag: str = "--physics"):
     """``key=value`` with the value as int, float or string (``iterations=1``)."""
     if "=" not in kv:
-        raise SystemExit(f"error: --physics wants key=value pairs, got {kv!r}")
+        raise SystemExit(f"error: {flag} wants key=value pairs, got {kv!r}")
     k, v = kv.split("=", 1)
     for cast in (int, float):
         try:
