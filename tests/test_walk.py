@@ -100,6 +100,7 @@ def test_type0_set_transitions():
     _check_transitions(0)
 
 
+@pytest.mark.slow  # the walk-course tasks' C replay (tests/test_walk_course.py) covers it
 def test_type0_go_to_target_with_set_switching():
     """The go-to-target controller walks to a target 2.5 m away (turning toward it first,
     sprint set once aligned) and stops there."""

@@ -171,11 +171,11 @@ def test_walk_task_configs_are_checked(tiny):
         tasks.configure("walk_goto_target", settle=-1.0)
 
 
-def test_c_replay_cli_walks_a_course_and_rejects_bad_files(tiny, tmp_path):
-    r = subprocess.run([sys.executable, "scripts/evaluate.py", "course", "--course", tiny,
-                        "--json"], capture_output=True, text=True, timeout=600)
-    assert r.returncode == 0, r.stderr[-2000:]
-    out = json.loads(r.stdout)
+def test_c_replay_cli_walks_a_course_and_rejects_bad_files(tiny, tmp_path, capsys):
+    from envs.tasks import course_cli
+
+    assert course_cli.main(["--course", tiny, "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
     for k in ("score", "falls", "targets_reached", "seconds", "mean_speed"):
         assert k in out
     assert out["falls"] == 0 and out["score"] > 0.3 and out["seconds"] == 4.0
