@@ -229,7 +229,8 @@ def test_the_walking_agent_gets_up_after_a_fall_and_walks_on(tiny):
 
 @pytest.mark.slow
 def test_walk_mjx_and_c_replay_agree(tiny):
-    """The same legs, noise-free starts: the MJX task's per-leg scores and the C replay's."""
+    """The same legs, noise-free starts: the MJX task's scores and the C replay's (2-core CPU,
+    2026-12-16: score 0.762 / 0.760, distance to targets 0.870 / 0.865 m, no falls)."""
     from envs.tasks.build import build_layer
     from envs.tasks.course_cli import evaluate_course
 
