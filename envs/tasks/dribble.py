@@ -20,13 +20,12 @@ from __future__ import annotations
 import dataclasses
 import math
 
-import jax
 import jax.numpy as jnp
 
 from envs import field
 from envs.nao.obs import fallen
-from envs.rollout import CYCLE, init_state, rollout_world
-from envs.tasks import common, walking
+from envs.rollout import CYCLE
+from envs.tasks import walking
 from oll import tasks
 
 FAILURE = 0.0
@@ -60,7 +59,7 @@ class DribbleConfig(walking.WalkTaskConfig):
 
 def build_dribble(curriculum, layer, cfg: DribbleConfig):
     parts = walking.WalkParts(curriculum, cfg, with_ball=True)
-    mx, settle = parts.mx, parts.settle
+    settle = parts.settle
     n = layer.budget.scenarios
     n_cycles = settle + round(cfg.seconds / CYCLE)
     no_course = {"kind": jnp.full((1,), -1, jnp.int32), "target": jnp.zeros((1, 2)),
@@ -69,13 +68,7 @@ def build_dribble(curriculum, layer, cfg: DribbleConfig):
 
     def sample_start(key):
         """(robot pose (x, y, heading), ball xy) of one scenario."""
-        k = jax.random.split(key, 4)
-        ball = jax.random.uniform(k[0], (2,), minval=-cfg.ball_noise, maxval=cfg.ball_noise)
-        dist = jax.random.uniform(k[1], (), minval=cfg.start_dist[0], maxval=cfg.start_dist[1])
-        bearing = jax.random.uniform(k[2], (), minval=-math.pi, maxval=math.pi)
-        yaw = jax.random.uniform(k[3], (), minval=-parts.heading, maxval=parts.heading)
-        xy = ball + dist * jnp.stack([jnp.cos(bearing), jnp.sin(bearing)])
-        return jnp.concatenate([xy, yaw[None]]), ball
+        return parts.ball_start(key, cfg.ball_noise, cfg.start_dist)
 
     def make_agent(theta, q0, run=True):
         front, back = parts.getups(theta, q0)
@@ -96,20 +89,7 @@ def build_dribble(curriculum, layer, cfg: DribbleConfig):
     def record(s):
         return {"ball": s.obs.ball_pos[:2], "fallen": fallen(s.obs)}
 
-    def one(theta, key, run):
-        pose, ball = sample_start(key)
-        d = field.beam_mjx(mx, parts.d0, pose[None], parts.stand[None], ball)
-        ps = make_agent(theta, d.qpos[parts.qadr], run)
-        _, rec = rollout_world(mx, parts.policy, None, init_state(mx, d, ps), n_cycles,
-                               record=record, n_substeps=parts.n_sub)
-        return score(rec)
-
-    def evaluate(theta, key, run=True):
-        f, met = jax.vmap(one, in_axes=(None, 0, None))(theta, common.scenario_keys(key, n),
-                                                       jnp.asarray(run, bool))
-        out = {k: jnp.mean(v) for k, v in met.items()}
-        out["fitness_min"], out["fitness_max"] = jnp.min(f), jnp.max(f)
-        return jnp.mean(f), out
+    evaluate = parts.ball_evaluator(sample_start, make_agent, record, score, n_cycles, n)
 
     info = {"body_type": cfg.body_type, "cycles": n_cycles, "settle_cycles": settle,
             "failure": FAILURE, "sample_start": sample_start, "make_agent": make_agent,

@@ -365,6 +365,46 @@ class WalkParts:
         thetas = tuple(theta[sl] for sl in self.g_slices)
         return tuple(self.bank.init(thetas, i, q0, body_type=self.body_type) for i in (0, 1))
 
+    def ball_start(self, key, ball_noise: float, start_dist):
+        """(robot pose (x, y, heading), ball xy) of a ball task's scenario: the ball uniform
+        +-``ball_noise`` about the centre spot, the robot ``start_dist`` (low, high) m from
+        it in a uniformly random direction, its heading +- the heading noise."""
+        k = jax.random.split(key, 4)
+        ball = jax.random.uniform(k[0], (2,), minval=-ball_noise, maxval=ball_noise)
+        dist = jax.random.uniform(k[1], (), minval=start_dist[0], maxval=start_dist[1])
+        bearing = jax.random.uniform(k[2], (), minval=-math.pi, maxval=math.pi)
+        yaw = jax.random.uniform(k[3], (), minval=-self.heading, maxval=self.heading)
+        xy = ball + dist * jnp.stack([jnp.cos(bearing), jnp.sin(bearing)])
+        return jnp.concatenate([xy, yaw[None]]), ball
+
+    def ball_evaluator(self, sample_start, make_agent, record, score, n_cycles: int,
+                       n_scenarios: int):
+        """``evaluate(theta, key, run=True)`` of a ball task: per scenario a start from
+        ``sample_start(key) -> (pose, ball)``, the agent ``make_agent(theta, q0, run)``, a
+        rollout recorded by ``record`` and ``score(rec) -> (f, metrics)``; means over the
+        scenarios plus ``fitness_min`` / ``fitness_max``."""
+        from envs import field
+        from envs.rollout import init_state, rollout_world
+
+        mx = self.mx
+
+        def one(theta, key, run):
+            pose, ball = sample_start(key)
+            d = field.beam_mjx(mx, self.d0, pose[None], self.stand[None], ball)
+            ps = make_agent(theta, d.qpos[self.qadr], run)
+            _, rec = rollout_world(mx, self.policy, None, init_state(mx, d, ps), n_cycles,
+                                   record=record, n_substeps=self.n_sub)
+            return score(rec)
+
+        def evaluate(theta, key, run=True):
+            f, met = jax.vmap(one, in_axes=(None, 0, None))(
+                theta, common.scenario_keys(key, n_scenarios), jnp.asarray(run, bool))
+            out = {k: jnp.mean(v) for k, v in met.items()}
+            out["fitness_min"], out["fitness_max"] = jnp.min(f), jnp.max(f)
+            return jnp.mean(f), out
+
+        return evaluate
+
     def start_pose(self, key, centre=(0.0, 0.0)):
         """(x, y, heading) of a start: ``centre`` +- ``xy_noise``, heading +- the noise."""
         k1, k2 = jax.random.split(key)
