@@ -81,8 +81,6 @@ def build_approach(curriculum, layer, cfg: ApproachConfig):
     settle = parts.settle
     n = layer.budget.scenarios
     n_cycles = settle + round(cfg.seconds / CYCLE)
-    no_course = {"kind": jnp.full((1,), -1, jnp.int32), "target": jnp.zeros((1, 2)),
-                 "start": jnp.zeros((1,), jnp.int32), "end": jnp.zeros((1,), jnp.int32)}
     goal = jnp.asarray(GOAL, jnp.float32)
     offset = jnp.asarray(cfg.kick_offset, jnp.float32)
     tol_h = math.radians(cfg.heading_tol_deg)
@@ -93,7 +91,7 @@ def build_approach(curriculum, layer, cfg: ApproachConfig):
 
     def make_agent(theta, q0, run=True):
         front, back = parts.getups(theta, q0)
-        return walking.agent_state(parts.eng, parts.sets(theta), front, back, no_course, settle,
+        return walking.agent_state(parts.eng, parts.sets(theta), front, back, None, settle,
                                    parts.stand, run, goal=goal, approach=True,
                                    approach_params=theta[sl], kick_offset=offset)
 

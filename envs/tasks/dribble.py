@@ -62,8 +62,6 @@ def build_dribble(curriculum, layer, cfg: DribbleConfig):
     settle = parts.settle
     n = layer.budget.scenarios
     n_cycles = settle + round(cfg.seconds / CYCLE)
-    no_course = {"kind": jnp.full((1,), -1, jnp.int32), "target": jnp.zeros((1, 2)),
-                 "start": jnp.zeros((1,), jnp.int32), "end": jnp.zeros((1,), jnp.int32)}
     goal = jnp.asarray(GOAL, jnp.float32)
 
     def sample_start(key):
@@ -72,7 +70,7 @@ def build_dribble(curriculum, layer, cfg: DribbleConfig):
 
     def make_agent(theta, q0, run=True):
         front, back = parts.getups(theta, q0)
-        return walking.agent_state(parts.eng, parts.sets(theta), front, back, no_course, settle,
+        return walking.agent_state(parts.eng, parts.sets(theta), front, back, None, settle,
                                    parts.stand, run, dribble=True, goal=goal)
 
     def score(rec):

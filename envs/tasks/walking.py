@@ -174,9 +174,12 @@ def agent_state(eng, sets, front, back, course, settle_cycles: int, hold, run=Tr
                 dribble=False, goal=(0.0, 0.0), approach=False, approach_params=(0.0,) * 7,
                 kick_offset=(0.0, 0.0)) -> WalkAgentState:
     """A fresh agent state; ``course`` holds one leg's ``kind``, ``target`` (world xy),
-    ``start``, ``end`` (course cycles; the course begins after ``settle_cycles``); with
-    ``dribble`` the agent dribbles the ball toward ``goal`` instead (``course`` unused)."""
+    ``start``, ``end`` (course cycles; the course begins after ``settle_cycles``), or is
+    None (no course: the ball tasks, which ``dribble`` or ``approach`` instead)."""
     f = jnp.float32
+    if course is None:  # one padding segment: never active
+        course = {"kind": jnp.full((1,), -1, jnp.int32), "target": jnp.zeros((1, 2), f),
+                  "start": jnp.zeros((1,), jnp.int32), "end": jnp.zeros((1,), jnp.int32)}
     return WalkAgentState(
         walk=eng.init(), sets=sets, front=front, back=back, getup=front,
         mode=jnp.int32(WALK), accel=jnp.asarray(common.STAND_ACCEL, f), since=f(0.0),
