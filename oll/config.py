@@ -49,15 +49,17 @@ def _read_yaml(path):
     return text, yaml.safe_load(text) or {}
 
 
-def config_schema(config_dir: str, extra: Mapping | None = None) -> dict:
+def config_schema(config_dir: str, extra: Mapping | None = None,
+                  name: str = "config.yaml") -> dict:
     """Known keys of the configs under ``config_dir``: ``{key: sub-schema or None}``.
 
     ``config.yaml``'s keys, with its non-empty mappings (``budget``, ``distributed``) checked
     one level down and its empty ones (``task_options: {}``) free; each group of its
     ``defaults`` adds the union of its options' top-level keys under the group's name (an
     option packaged ``_global_``, like the presets, adds its keys at the top). ``extra``
-    merges further keys in (those a library accepts that no file spells out)."""
-    _, top = _read_yaml(os.path.join(config_dir, "config.yaml"))
+    merges further keys in (those a library accepts that no file spells out). ``name`` is the
+    primary config (``study.yaml`` for ``scripts/study.py``)."""
+    _, top = _read_yaml(os.path.join(config_dir, name))
     top = dict(top)
     defaults = top.pop("defaults", None) or []
     schema = {k: _shape(v) for k, v in top.items()}
@@ -90,14 +92,14 @@ def _schema_of(m):
     return {k: _schema_of(v) if isinstance(v, Mapping) else None for k, v in m.items()}
 
 
-def train_schema(config_dir: str) -> dict:
-    """``config_schema`` of the training configs, with every optimiser option
-    ``LayerOptimizer`` accepts (``std_min``, ``std_max``) even where no file sets it;
+def train_schema(config_dir: str, name: str = "config.yaml") -> dict:
+    """``config_schema`` of the training configs (or of ``study.yaml``), with every optimiser
+    option ``LayerOptimizer`` accepts (``std_min``, ``std_max``) even where no file sets it;
     ``devices`` and ``checkpoint_every`` are top-level keys of the config."""
     from oll.optimize import _OPTIMIZER_KEYS
 
     options = {k: None for k in _OPTIMIZER_KEYS - {"devices", "checkpoint_every"}}
-    return config_schema(config_dir, extra={"optimizer": options})
+    return config_schema(config_dir, extra={"optimizer": options}, name=name)
 
 
 def unknown_keys(cfg: Mapping, schema: Mapping, prefix: str = "") -> list[str]:
@@ -194,9 +196,27 @@ VALUE_CHECKS = {
 }
 
 
-def check_values(cfg: Mapping):
-    """Raise ``ConfigError`` for the first value of ``VALUE_CHECKS`` out of its range."""
-    for key, (ok, allowed) in VALUE_CHECKS.items():
+def _distinct_seeds(v) -> bool:
+    return (isinstance(v, (list, tuple)) and len(v) > 0 and len(set(v)) == len(v)
+            and all(VALUE_CHECKS["seed"][0](x) for x in v))
+
+
+# the keys of ``study.yaml`` (``scripts/study.py``) beyond the training config's
+STUDY_CHECKS = {
+    "layer": (lambda v: isinstance(v, str) and v != "", "a layer's name"),
+    "variants": (lambda v: v is None or (_names(v) and len(v) > 0 and len(set(v)) == len(v)),
+                 "null (the curriculum's default masks) or a list of distinct variant names"),
+    "seeds": (_distinct_seeds, "a non-empty list of distinct seeds in [0, 2**32)"),
+    "generations": _int_at_least(1, null_ok=True),
+    "heldout_seed": VALUE_CHECKS["seed"],
+    "train_ancestors": (_is_bool, "true or false"),
+}
+
+
+def check_values(cfg: Mapping, checks: Mapping | None = None):
+    """Raise ``ConfigError`` for the first value of ``VALUE_CHECKS`` (and ``checks``) out of
+    its range."""
+    for key, (ok, allowed) in {**VALUE_CHECKS, **(checks or {})}.items():
         v = _get(cfg, key)
         if v is not _MISSING and not ok(v):
             raise ConfigError(f"{key} must be {allowed}, got {v!r}")
@@ -211,13 +231,13 @@ def check_values(cfg: Mapping):
                                  f"; known: {', '.join(sorted(algorithms))}"))
 
 
-def check_config(cfg: Mapping, schema: Mapping | None = None):
-    """Every key known to ``schema`` (when given) and every value in range; else one
-    ``ConfigError`` naming the key. ``cfg`` is the composed config as plain containers
-    (``OmegaConf.to_container(cfg, resolve=True)``)."""
+def check_config(cfg: Mapping, schema: Mapping | None = None, checks: Mapping | None = None):
+    """Every key known to ``schema`` (when given) and every value in range (``VALUE_CHECKS``
+    and ``checks``); else one ``ConfigError`` naming the key. ``cfg`` is the composed config
+    as plain containers (``OmegaConf.to_container(cfg, resolve=True)``)."""
     if schema is not None:
         check_keys(cfg, schema)
-    check_values(cfg)
+    check_values(cfg, checks)
 
 
 def check_layers(layers, known) -> None:
@@ -228,3 +248,39 @@ def check_layers(layers, known) -> None:
             raise ConfigError(f"layers: unknown layer {name!r}"
                               + (f"; closest: {', '.join(close)}" if close else "")
                               + f"; layers: {', '.join(known)}")
+
+
+# -- building ----------------------------------------------------------------------------------
+
+def build_curriculum(spec, budget: Mapping | None = None, task_options: Mapping | None = None,
+                     variant: str | None = None):
+    """The ``Curriculum`` a config describes (``spec``: the ``curriculum:`` node as plain
+    containers), with every non-null ``budget`` entry (generations, population, scenarios)
+    set on every layer and ``task_options`` given to every layer's task (a layer's own
+    options win). The registry's blocks come from the task packages' block providers
+    (``oll.tasks.provided_blocks``; ``task_options.body_type`` picks the robot). One way to
+    build a curriculum, for ``scripts/train.py``, ``scripts/study.py`` and notebooks alike;
+    a malformed spec raises ``CurriculumError``."""
+    import copy
+
+    from oll.curriculum import Curriculum
+    from oll.tasks import provided_blocks
+
+    spec = copy.deepcopy(spec)
+    extra = dict(task_options or {})
+    blocks = None
+    if isinstance(spec, dict) and isinstance(spec.get("layers"), list):
+        layers = [x for x in spec["layers"] if isinstance(x, dict)]
+        for layer in layers:
+            own = layer.get("task_options") or {}
+            layer["task_options"] = {**extra, **own} if isinstance(own, dict) else own
+        for key, value in (budget or {}).items():
+            if value is None:
+                continue
+            if isinstance(spec.setdefault("layer_defaults", {}), dict):
+                spec["layer_defaults"][key] = value
+            for layer in layers:
+                layer[key] = value
+        if isinstance(spec.get("blocks"), dict):
+            blocks = provided_blocks(list(spec["blocks"]), body_type=extra.get("body_type", 0))
+    return Curriculum.from_dict(spec, blocks=blocks, variant=variant)

@@ -80,3 +80,52 @@ def plot_learning_curve(rows: list, path: str, title: str = ""):
     os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def study_curves(history: dict, metric: str = "best_so_far") -> dict:
+    """Per variant: generations, mean and standard error over seeds of ``metric``.
+
+    ``history`` maps ``"variant/s<seed>"`` to per-generation rows (``oll.study``); runs of a
+    variant are cut to the shortest, so every point averages the same seeds."""
+    import numpy as np
+
+    by_variant: dict = {}
+    for label, rows in history.items():
+        by_variant.setdefault(label.rsplit("/s", 1)[0], []).append(rows)
+    out = {}
+    for variant, runs in by_variant.items():
+        n = min(len(r) for r in runs)
+        if n == 0:
+            continue
+        values = np.array([[row[metric] for row in r[:n]] for r in runs], np.float64)
+        se = values.std(axis=0, ddof=1) / np.sqrt(len(runs)) if len(runs) > 1 \
+            else np.zeros(n)
+        out[variant] = {"generation": [row["generation"] for row in runs[0][:n]],
+                        "mean": values.mean(axis=0), "se": se, "runs": len(runs)}
+    return out
+
+
+def plot_study(history: dict, path: str, title: str = "", metric: str = "best_so_far",
+               bars: int = 12):
+    """Fitness against generation, one line per variant with standard-error bars at about
+    ``bars`` generations (the article's Figure 4), to a PNG."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(5.5, 3.6))
+    for variant, c in study_curves(history, metric).items():
+        g, m, se = c["generation"], c["mean"], c["se"]
+        every = max(1, len(g) // bars)
+        line, = ax.plot(g, m, label=f"{variant} ({c['runs']} runs)")
+        ax.errorbar(g[::every], m[::every], yerr=se[::every], fmt="none",
+                    ecolor=line.get_color(), capsize=2, lw=0.8)
+    ax.set_xlabel("generation")
+    ax.set_ylabel(metric.replace("_", " "))
+    ax.set_title(title, fontsize=9)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

@@ -8,8 +8,9 @@ parameter's scale, zero = the layer's initial values). Each generation is
     fitness = task.evaluate(theta_pop, key)         # one vmapped call over the population
     tell(z_pop, -(fitness - penalty))               # evosax minimises: the one sign flip
 
-and the whole generation is one jitted function; ``run_epoch`` scans several generations
-inside one ``lax.scan`` between host callbacks (logging, checkpoints). Non-finite fitness
+and the whole generation is one jitted function, called once per generation (dispatched
+asynchronously; see ``epoch_fn`` for why not ``lax.scan``) between host callbacks (logging,
+checkpoints). Non-finite fitness
 (diverged physics) becomes the worst value, is counted, and never reaches the statistics.
 
 Bounds: a candidate outside the box is evaluated at its clipped point, so fitness is flat
@@ -58,6 +59,19 @@ class OptState:
     best_values: jax.Array  # open coordinates of the best candidate seen, parameter units
     best_fitness: jax.Array
     n_nonfinite: jax.Array  # candidates whose fitness was NaN/inf, cumulative
+
+
+@struct.dataclass
+class Proposal:
+    """One generation's candidates between ask and tell (see ``LayerOptimizer.propose``)."""
+
+    key: jax.Array  # the search's next RNG key
+    k_eval: jax.Array  # the scenario key every candidate of the generation is evaluated on
+    k_tell: jax.Array
+    z: jax.Array  # (population, k) optimiser points
+    values: jax.Array  # (population, k) the same in parameter units, inside the bounds
+    theta: jax.Array  # (population, n) full parameter vectors
+    es_state: Any  # the strategy's state after ask
 
 
 @dataclasses.dataclass(frozen=True)
@@ -151,6 +165,15 @@ def search_spread(es_state) -> jax.Array:
     return jnp.mean(std)
 
 
+def run_steps(step, state, n: int):
+    """``n`` calls of a compiled generation ``step``; metrics stacked (generation first)."""
+    rows = []
+    for _ in range(n):
+        state, m = step(state)
+        rows.append(m)
+    return state, jax.tree.map(lambda *x: jnp.stack(x), *rows)
+
+
 def _is_distribution_based(strategy) -> bool:
     from evosax.algorithms.distribution_based.base import DistributionBasedAlgorithm
 
@@ -197,6 +220,8 @@ class LayerOptimizer:
         self._sharding = sharding if sharding is not None else population_sharding(
             cfg.get("devices", 1))
         self._epochs = {}
+        self._step = None
+        self.compile_time: float | None = None
         self.compile_times: dict[int, float] = {}
 
     # -- pure pieces ---------------------------------------------------------------------------
@@ -241,20 +266,35 @@ class LayerOptimizer:
         return jax.tree.map(
             lambda x: jax.lax.with_sharding_constraint(x, replicated)[:pop], (fitness, metrics))
 
-    def generation(self, state: OptState, _=None):
-        """One ask -> embed -> evaluate -> tell step; returns (state, metrics)."""
+    def propose(self, state: OptState) -> Proposal:
+        """The ask half of a generation: candidates as optimiser points and full vectors.
+
+        Fenced by optimisation barriers like ``update``."""
+        state = jax.lax.optimization_barrier(state)
         key, k_ask, k_eval, k_tell = jax.random.split(state.key, 4)
         z, es_state = self.strategy.ask(k_ask, state.es_state, self.es_params)
         values = self.problem.registry.to_units(z, self.problem.open_idx, self.problem.center)
         theta = Registry.embed(self.problem.base, self.problem.open_idx, values)
-        fitness, task_metrics = self.evaluate_population(theta, k_eval)
+        return jax.lax.optimization_barrier(Proposal(
+            key=key, k_eval=k_eval, k_tell=k_tell, z=z, values=values, theta=theta,
+            es_state=es_state))
+
+    def update(self, state: OptState, prop: Proposal, fitness, task_metrics):
+        """The tell half: rank the evaluated candidates; returns (state, metrics).
+
+        Fenced by optimisation barriers so XLA compiles the strategy's update the same way
+        whatever surrounds it (a run of its own, or one of a study's runs): without them its
+        fusion with the neighbouring ops changed the last bits of CMA-ES's evolution path."""
+        state, prop, fitness, task_metrics = jax.lax.optimization_barrier(
+            (state, prop, fitness, task_metrics))
+        z, values = prop.z, prop.values
         fitness = jnp.asarray(fitness, dtype=jnp.float32)
         finite = jnp.isfinite(fitness)
         clean = jnp.where(finite, fitness, -jnp.inf)  # worst possible, ranked last
         excess = self.problem.excess(z)
         outside = jnp.sum(excess ** 2, axis=-1)
         ranked = clean - self.bound_penalty * outside
-        es_state, _ = self.strategy.tell(k_tell, z, -ranked, es_state, self.es_params)
+        es_state, _ = self.strategy.tell(prop.k_tell, z, -ranked, prop.es_state, self.es_params)
         i = jnp.argmax(clean)
         better = clean[i] > state.best_fitness
         n_ok = jnp.maximum(finite.sum(), 1)
@@ -274,25 +314,43 @@ class LayerOptimizer:
             v = jnp.asarray(v, dtype=jnp.float32)
             metrics[f"task/{name}"] = jnp.where(finite, v, 0.0).sum() / n_ok
         state = OptState(
-            es_state=es_state, key=key, generation=state.generation + 1,
+            es_state=es_state, key=prop.key, generation=state.generation + 1,
             best_values=jnp.where(better, values[i], state.best_values),
             best_fitness=jnp.maximum(clean[i], state.best_fitness),
             n_nonfinite=state.n_nonfinite + metrics["nonfinite"])
-        return state, metrics
+        return jax.lax.optimization_barrier((state, metrics))
+
+    def generation(self, state: OptState, _=None):
+        """One ask -> embed -> evaluate -> tell step; returns (state, metrics)."""
+        prop = self.propose(state)
+        fitness, task_metrics = self.evaluate_population(prop.theta, prop.k_eval)
+        return self.update(state, prop, fitness, task_metrics)
+
+    def step_fn(self, state: OptState):
+        """The compiled generation ``state -> (state, metrics)``, compiled once ahead of
+        time; ``compile_time`` holds the seconds it took (the persistent cache makes
+        repeats cheap)."""
+        if self._step is None:
+            t0 = time.perf_counter()
+            self._step = jax.jit(self.generation).lower(state).compile()
+            self.compile_time = time.perf_counter() - t0
+        return self._step
 
     def epoch_fn(self, n: int, state: OptState | None = None):
-        """Compiled ``state -> (state, metrics stacked over n generations)``, once per n.
+        """``state -> (state, metrics stacked over n generations)``: ``n`` calls of the one
+        compiled generation (``step_fn``), dispatched without waiting for each other.
 
-        Compiled ahead of time when ``state`` is given, so ``compile_times[n]`` holds the
-        seconds spent compiling (the persistent cache makes repeats cheap).
-        """
+        One generation per call rather than ``lax.scan`` over the epoch: inside a scan XLA
+        compiled CMA-ES's update with other roundings from the fourth generation on, so
+        results depended on ``checkpoint_every`` and a study's runs (``oll.study``) could not
+        match a run of their own. ``compile_times[n]`` is the compile paid when this epoch
+        was first built (the whole compile for the first, 0 after)."""
         if n not in self._epochs:
-            fn = jax.jit(lambda s: jax.lax.scan(self.generation, s, None, length=n))
+            before = self.compile_time
             if state is not None:
-                t0 = time.perf_counter()
-                fn = fn.lower(state).compile()
-                self.compile_times[n] = time.perf_counter() - t0
-            self._epochs[n] = fn
+                self.step_fn(state)
+            self.compile_times[n] = (self.compile_time or 0.0) - (before or 0.0)
+            self._epochs[n] = lambda s: run_steps(self.step_fn(s), s, n)
         return self._epochs[n]
 
     def mean_values(self, state: OptState) -> np.ndarray:

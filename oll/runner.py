@@ -123,7 +123,7 @@ def _run_locked(curriculum, run_dir, folder, ckpt, order, identity, theta, seed,
             layer = curriculum.layers[name]
             info = curriculum.info[name]
             task = task_registry.make(layer.task, curriculum, layer, **layer.task_options)
-            opt, state = _layer_search(curriculum, name, theta, seed, optimizer, task.evaluate)
+            opt, state = layer_search(curriculum, name, theta, seed, optimizer, task.evaluate)
             digest = search_digest(opt)
             history.setdefault(name, [])
             if pending is not None and pending[0] == name:
@@ -242,8 +242,9 @@ def _run_identity(curriculum, seed, layers, optimizer=None, init_theta=None):
     return order, identity
 
 
-def _layer_search(curriculum, name, theta, seed, optimizer, evaluate):
-    """The optimiser of layer ``name`` on top of the store ``theta``, and its initial state."""
+def layer_search(curriculum, name, theta, seed, optimizer, evaluate):
+    """The optimiser of layer ``name`` on top of the store ``theta`` (its seeds applied), and
+    its initial state for run seed ``seed``. ``evaluate`` may be None where nothing is run."""
     layer, info = curriculum.layers[name], curriculum.info[name]
     problem = Problem(curriculum.registry, info.H, apply_seeds(curriculum, name, theta))
     opt = LayerOptimizer(problem, evaluate, layer.budget.population,
@@ -277,10 +278,10 @@ def export_latest(curriculum: Curriculum, run_dir: str, seed: int = 0,
         if name in meta["completed"]:
             return {"layer": name, "completed": list(meta["completed"]), "files": [],
                     "note": "no layer in progress: the finished layers' files are in params/"}
-        opt, template = _layer_search(curriculum, name, theta, seed, optimizer, None)
+        opt, template = layer_search(curriculum, name, theta, seed, optimizer, None)
         store, state, _ = ckpt.restore(step, {"theta": theta}, template)
         theta = np.asarray(store["theta"], np.float64)
-        opt, _ = _layer_search(curriculum, name, theta, seed, optimizer, None)
+        opt, _ = layer_search(curriculum, name, theta, seed, optimizer, None)
     finally:
         ckpt.close()
     gen = int(state.generation)
@@ -306,7 +307,7 @@ def _summary(name, state, rows, opt) -> dict:
         "initial_mean_fitness": first["mean"], "initial_best_fitness": first["best"],
         "final_mean_fitness": rows[-1]["mean"], "nonfinite": int(state.n_nonfinite),
         "wall_time": float(sum(r["wall_time"] for r in rows)),
-        "compile_time": float(sum(opt.compile_times.values())),
+        "compile_time": float(opt.compile_time or 0.0),
     }
 
 

@@ -5,7 +5,7 @@ the start-up and compile time a training run pays before its first generation.
     python scripts/bench_layer.py --layer GetUp_Front_Primitive --physics iterations=2 --json
 
 It builds the layer's task (``envs.tasks.build.build_layer``) and its search with the runner's own
-``_layer_search``, the code ``scripts/train.py`` runs (default optimiser settings; the
+``layer_search``, the code ``scripts/train.py`` runs (default optimiser settings; the
 evaluation, which is what costs, is the same), compiles one jitted epoch of ``--every``
 generations ahead of time, runs ``--epochs`` epochs and reports
 the fastest. Projected layer time = start-up + compile + generations x s/gen (checkpointing and
@@ -45,7 +45,7 @@ def main(argv=None):
         import numpy as np
 
         from envs.nao.model import BuildOptions
-        from oll.runner import _layer_search
+        from oll.runner import layer_search
         from envs.tasks.build import build_layer
     t_imports = time.perf_counter() - T_PROCESS
     t0 = time.perf_counter()
@@ -53,7 +53,7 @@ def main(argv=None):
         a.curriculum, a.layer, physics=a.physics, population=a.population,
         scenarios=a.scenarios, generations=a.generations)
     with contextlib.redirect_stdout(io.StringIO()):
-        opt, state = _layer_search(cur, a.layer, np.asarray(cur.registry.defaults), a.seed,
+        opt, state = layer_search(cur, a.layer, np.asarray(cur.registry.defaults), a.seed,
                                    {}, task.evaluate)
     t_build = time.perf_counter() - t0
     epoch = opt.epoch_fn(a.every, state)

@@ -15,7 +15,6 @@ import os
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 
 def main(argv=None):
@@ -24,9 +23,9 @@ def main(argv=None):
     p.add_argument("--json", action="store_true")
     a = p.parse_args(argv)
     from omegaconf import OmegaConf
-    from train import curriculum_from_cfg
-
     from oll.checkpoint import CheckpointError
+    from oll.config import build_curriculum
+    from oll.curriculum import CurriculumError
     from oll.runner import export_latest
 
     cfg_path = os.path.join(a.run_dir, "config_resolved.yaml")
@@ -34,10 +33,14 @@ def main(argv=None):
         raise SystemExit(f"error: {cfg_path} not found (not a run directory of train.py?)")
     cfg = OmegaConf.load(cfg_path)
     try:
-        out = export_latest(curriculum_from_cfg(cfg), a.run_dir, seed=cfg.seed,
+        cur = build_curriculum(OmegaConf.to_container(cfg.curriculum, resolve=True),
+                               OmegaConf.to_container(cfg.budget, resolve=True),
+                               OmegaConf.to_container(cfg.task_options, resolve=True),
+                               cfg.variant)
+        out = export_latest(cur, a.run_dir, seed=cfg.seed,
                             layers=list(cfg.layers) if cfg.layers else None,
                             optimizer=OmegaConf.to_container(cfg.optimizer, resolve=True))
-    except CheckpointError as e:
+    except (CheckpointError, CurriculumError) as e:
         raise SystemExit(f"error: {e}")
     if a.json:
         print(json.dumps(out))

@@ -39,33 +39,19 @@ def _group_file(group: str) -> str:
     return group
 
 
-def curriculum_from_cfg(cfg: DictConfig):
-    """The Curriculum a config describes, with budget overrides and task options applied;
-    a malformed curriculum raises one CurriculumError naming its file."""
-    from oll.curriculum import Curriculum, CurriculumError
-    from oll.tasks import provided_blocks
+def curriculum_from_cfg(cfg: DictConfig, variant: str | None = None):
+    """The Curriculum a config describes (``oll.config.build_curriculum``: budget overrides
+    and task options applied; ``variant`` overrides ``cfg.variant``); a malformed curriculum
+    raises one CurriculumError naming its file."""
+    from oll.config import build_curriculum
+    from oll.curriculum import CurriculumError
 
     node = cfg.get("curriculum")
     spec = OmegaConf.to_container(node, resolve=True) if OmegaConf.is_config(node) else node
-    extra = OmegaConf.to_container(cfg.task_options, resolve=True)
     try:
-        blocks = None
-        if isinstance(spec, dict) and isinstance(spec.get("layers"), list):
-            layers = [x for x in spec["layers"] if isinstance(x, dict)]
-            for layer in layers:
-                own = layer.get("task_options") or {}
-                layer["task_options"] = {**extra, **own} if isinstance(own, dict) else own
-            for key, value in OmegaConf.to_container(cfg.budget, resolve=True).items():
-                if value is None:
-                    continue
-                if isinstance(spec.setdefault("layer_defaults", {}), dict):
-                    spec["layer_defaults"][key] = value
-                for layer in layers:
-                    layer[key] = value
-            if isinstance(spec.get("blocks"), dict):
-                blocks = provided_blocks(list(spec["blocks"]),
-                                         body_type=extra.get("body_type", 0))
-        return Curriculum.from_dict(spec, blocks=blocks, variant=cfg.variant)
+        return build_curriculum(spec, OmegaConf.to_container(cfg.budget, resolve=True),
+                                OmegaConf.to_container(cfg.task_options, resolve=True),
+                                cfg.variant if variant is None else variant)
     except CurriculumError as e:
         raise CurriculumError(f"{_group_file('curriculum')}: {e}") from None
 

@@ -132,13 +132,13 @@ def test_a_resume_on_another_search_is_refused(tmp_path, monkeypatch):
     cur = rc.seeded_curriculum()
     rc.run(cur, tmp_path, stop_after_generations=20)  # 4 generations into Joint
     before = sorted(os.listdir(tmp_path / "checkpoints"))
-    real = runner._layer_search
+    real = runner.layer_search
 
     def on_defaults(curriculum, name, theta, *a, **kw):
         return real(curriculum, name, np.array(curriculum.registry.defaults), *a, **kw)
 
     with monkeypatch.context() as mp:
-        mp.setattr(runner, "_layer_search", on_defaults)
+        mp.setattr(runner, "layer_search", on_defaults)
         with pytest.raises(CheckpointError, match="would resume on another search"):
             rc.run(cur, tmp_path)
     assert sorted(os.listdir(tmp_path / "checkpoints")) == before
@@ -150,18 +150,18 @@ def test_seeds_and_reopen_reach_the_resumed_layer(tmp_path, reference):
     cur = rc.seeded_curriculum()
     rc.run(cur, tmp_path, stop_after_generations=20)
     seen = {}
-    real = runner._layer_search
+    real = runner.layer_search
 
     def spy(curriculum, name, theta, *a, **kw):
         opt, state = real(curriculum, name, theta, *a, **kw)
         seen[name] = opt.problem
         return opt, state
 
-    runner._layer_search = spy
+    runner.layer_search = spy
     try:
         rc.run(cur, tmp_path)
     finally:
-        runner._layer_search = real
+        runner.layer_search = real
     reg, problem = cur.registry, seen["Joint"]
     learned_a = reg.read_param_files([str(tmp_path / "params" / "Sub_A.txt")])
     a = reg.block_slice("a")

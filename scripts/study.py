@@ -1,0 +1,76 @@
+"""Run a study: one layer learned by several paradigm variants x seeds in one program.
+
+    python scripts/study.py                                  # analytic benchmark, Figure 4 style
+    python scripts/study.py seeds=[0,1] generations=20 preset=quick
+    python scripts/study.py curriculum=oll2014 layer=Kick_Fast_Primitive variants=null
+
+The study folder holds results.json, study.md (final fitness, mean +- s.e. per variant),
+metrics.jsonl, params/<variant>.s<seed>.txt and curves/study.png; running the same command
+again resumes it. The layers the studied layer builds on are learned first (seed 0) in
+<run_dir>/ancestors unless ``train_ancestors=false``.
+"""
+import os
+
+import hydra
+from omegaconf import DictConfig, OmegaConf
+
+CONFIG_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "configs")
+
+
+def study(cfg: DictConfig):
+    """Check the config, build every variant's curriculum, learn the ancestors, run."""
+    from oll.checkpoint import CheckpointError
+    from oll.config import (STUDY_CHECKS, ConfigError, build_curriculum, check_config,
+                            check_layers, train_schema)
+    from oll.curriculum import CurriculumError
+    from oll.optimize import OptimizerError
+    from oll.params import ParamError
+    from oll.study import StudyError, run_ancestors_then_study
+    from oll.tasks import TaskError
+
+    plain = OmegaConf.to_container(cfg, resolve=True)
+    try:
+        check_config(plain, train_schema(CONFIG_DIR, "study.yaml"), STUDY_CHECKS)
+        spec, budget, options = plain["curriculum"], plain["budget"], plain["task_options"]
+        variants = plain["variants"] or [None]
+        curricula = {v or "default": build_curriculum(spec, budget, options, v)
+                     for v in variants}
+        check_layers([cfg.layer], list(next(iter(curricula.values())).order))
+        first = next(iter(curricula.values()))
+        init = first.registry.read_param_files(list(cfg.init_params)) \
+            if cfg.init_params else None
+    except (ConfigError, CurriculumError, ParamError) as e:
+        raise SystemExit(f"error: {e}") from e
+    import jax
+
+    jax.config.update("jax_compilation_cache_dir", os.environ.get(
+        "JAX_COMPILATION_CACHE_DIR", os.path.expanduser("~/.cache/oll/jax")))
+    optimizer = dict(plain["optimizer"], devices=cfg.devices)
+
+    def progress(gen, last):
+        if cfg.progress:
+            best = {k: round(v["best_so_far"], 4) for k, v in last.items()}
+            print(f"generation {gen}: best so far {best}", flush=True)
+
+    try:
+        result = run_ancestors_then_study(
+            curricula, cfg.layer, list(cfg.seeds), cfg.run_dir, init_theta=init,
+            train_ancestors=cfg.train_ancestors, generations=cfg.generations,
+            checkpoint_every=cfg.checkpoint_every, optimizer=optimizer,
+            heldout_seed=cfg.heldout_seed, progress_fn=progress,
+            files={"config_resolved.yaml": OmegaConf.to_yaml(cfg, resolve=True)})
+    except (CurriculumError, ParamError, TaskError, CheckpointError, OptimizerError,
+            StudyError) as e:
+        raise SystemExit(f"error: {e}") from e
+    print(f"study directory: {cfg.run_dir}")
+    print(open(os.path.join(cfg.run_dir, "study.md")).read())
+    return result
+
+
+@hydra.main(config_path=CONFIG_DIR, config_name="study", version_base="1.3")
+def main(cfg: DictConfig):
+    study(cfg)
+
+
+if __name__ == "__main__":
+    main()
