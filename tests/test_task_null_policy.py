@@ -4,7 +4,9 @@ the hand-written start skill scores above it on average.
 
 Loops over the registry, so a new task is checked without editing this file. One build and
 one compiled evaluator per task serve both policies (the policy is an input), 2 scenarios
-(getups: 3, one of each kind of start: placed lying, pushed, out of walking).
+(getups: 3, one of each kind of start: placed lying, pushed, out of walking). The default
+suite checks one task of each family (tasks declared with the same config type share their
+builder: the six kicks, the two getups, the two walk courses); ``-m slow`` checks the others.
 """
 import jax
 import jax.numpy as jnp
@@ -22,6 +24,18 @@ def _load(path):
     with open(path) as f:
         return yaml.safe_load(f)
 DECLARED = sorted(tasks.declarations())
+
+
+def _family(name):
+    return type(tasks.declaration(name).config).__name__
+
+
+# the first task of each family runs by default, the rest under -m slow
+_FIRST = {}
+for _n in DECLARED:
+    _FIRST.setdefault(_family(_n), _n)
+NULL_CASES = [n if _FIRST[_family(n)] == n else pytest.param(n, marks=pytest.mark.slow)
+              for n in DECLARED]
 
 
 def _curriculum(scenarios=2):
@@ -48,7 +62,13 @@ def _covering_key(task, n):
     raise AssertionError(f"no key in 200 draws covers {kinds} with {n} scenarios")
 
 
-@pytest.mark.parametrize("task_id", DECLARED)
+def test_every_family_has_a_default_null_policy_check():
+    defaults = [c for c in NULL_CASES if isinstance(c, str)]
+    assert {_family(n) for n in defaults} == {_family(n) for n in DECLARED}
+    assert len(defaults) == len({_family(n) for n in DECLARED}) == 5
+
+
+@pytest.mark.parametrize("task_id", NULL_CASES)
 def test_null_policy_scores_the_failure_value(task_id):
     getup = "getup" in task_id  # one scenario of each kind of start
     cur = _curriculum(3 if getup else 2)
