@@ -92,15 +92,23 @@ layers:
      generations: 300}
   # layer 6
   - {name: Kick_Fast_Behavior, id: L6.1, task: kick_fast_behavior,
-     reopen: [kick_fast_pos],
+     reopen: [kick_fast_pos], scenarios: 8,
      uses: [Kick_Fast_Primitive, Walk_ApproachToKick, Walk_GoToTarget, Walk_Sprint],
      generations: 100}
   - {name: Kick_High_Behavior, id: L6.2, task: kick_high_behavior,
-     reopen: [kick_high, kick_high_pos],
+     reopen: [kick_high, kick_high_pos], scenarios: 8,
      uses: [Walk_ApproachToKick, Walk_GoToTarget, Walk_Sprint], generations: 300}
   - {name: Kick_Low_Behavior, id: L6.3, task: kick_low_behavior,
-     reopen: [kick_low, kick_low_pos],
+     reopen: [kick_low, kick_low_pos], scenarios: 8,
      uses: [Walk_ApproachToKick, Walk_GoToTarget, Walk_Sprint], generations: 300}
   - {name: Kick_Long_Behavior, id: L6.4, task: kick_long_behavior,
-     reopen: [kick_long, kick_long_pos],
+     reopen: [kick_long, kick_long_pos], scenarios: 8,
      uses: [Walk_ApproachToKick, Walk_GoToTarget, Walk_Sprint], generations: 300}
+# The article's Figure 4 on Kick_Fast_Behavior, for scripts/study.py (variants=[seam,sll,cll]):
+# seam: the layer as above (reopen only the 2 offsets, after the approach and the kick were
+# learned independently); sll: freeze the approach and learn all the kick's parameters;
+# cll: learn the approach (walk set and controller) and the kick together.
+variants:
+  seam: {}
+  sll: {Kick_Fast_Behavior: {reopen: [kick_fast, kick_fast_pos]}}
+  cll: {Kick_Fast_Behavior: {reopen: [kick_fast, kick_fast_pos, walk_approach, approach]}}

@@ -91,7 +91,8 @@ def build_dribble(curriculum, layer, cfg: DribbleConfig):
 
     info = {"body_type": cfg.body_type, "cycles": n_cycles, "settle_cycles": settle,
             "failure": FAILURE, "sample_start": sample_start, "make_agent": make_agent,
-            "policy": parts.policy, "score": score, "record": record, "stand": parts.stand}
+            "policy": parts.policy, "score": score, "record": record, "stand": parts.stand,
+            "ball_task": True}
     return tasks.Task(layer.task, evaluate, n, info)
 
 

@@ -58,3 +58,11 @@ def kick_low(kicked, above_goal, dist_forward, kick_time):
     forward distance minus the time past 2 s."""
     return jnp.where(~kicked | above_goal, -1.0,
                      dist_forward - jnp.maximum(kick_time - 2.0, 0.0))
+
+
+def kick_behavior(ok, distance, approach_and_kick_time):
+    """Kick_*_Behavior (T6.1-T6.4): -1 on failure (no kick; for the fast kick also a fall,
+    for the low kick a ball above the goal's height); else the kick's distance minus
+    max(2 t - 10, 0), t the approach-and-kick time."""
+    return jnp.where(~ok, -1.0,
+                     distance - jnp.maximum(2.0 * approach_and_kick_time - 10.0, 0.0))

@@ -381,21 +381,23 @@ class WalkParts:
         return jnp.concatenate([xy, yaw[None]]), ball
 
     def ball_evaluator(self, sample_start, make_agent, record, score, n_cycles: int,
-                       n_scenarios: int):
+                       n_scenarios: int, policy=None):
         """``evaluate(theta, key, run=True)`` of a ball task: per scenario a start from
         ``sample_start(key) -> (pose, ball)``, the agent ``make_agent(theta, q0, run)``, a
-        rollout recorded by ``record`` and ``score(rec) -> (f, metrics)``; means over the
-        scenarios plus ``fitness_min`` / ``fitness_max``."""
+        rollout of ``policy`` (default: the walking agent) recorded by ``record`` and
+        ``score(rec) -> (f, metrics)``; means over the scenarios plus ``fitness_min`` /
+        ``fitness_max``."""
         from envs import field
         from envs.rollout import init_state, rollout_world
 
         mx = self.mx
+        policy = self.policy if policy is None else policy
 
         def one(theta, key, run):
             pose, ball = sample_start(key)
             d = field.beam_mjx(mx, self.d0, pose[None], self.stand[None], ball)
             ps = make_agent(theta, d.qpos[self.qadr], run)
-            _, rec = rollout_world(mx, self.policy, None, init_state(mx, d, ps), n_cycles,
+            _, rec = rollout_world(mx, policy, None, init_state(mx, d, ps), n_cycles,
                                    record=record, n_substeps=self.n_sub)
             return score(rec)
 
