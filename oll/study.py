@@ -362,6 +362,29 @@ class _Study:
         return results
 
 
+def load_study(run_dir: str) -> tuple[dict, dict]:
+    """(results, history) of a finished study folder: ``results.json`` and the per-run rows
+    of ``metrics.jsonl`` as ``{"variant/s<seed>": [row, ...]}`` (what ``plot_study`` and
+    ``oll.logging.study_curves`` take). A missing or malformed file is a ``StudyError``
+    naming it."""
+    paths = [os.path.join(run_dir, f) for f in ("results.json", "metrics.jsonl")]
+    for p in paths:
+        if not os.path.isfile(p):
+            raise StudyError(f"{p}: not found (not a finished study folder?)")
+    try:
+        with open(paths[0]) as f:
+            results = json.load(f)
+        history: dict = {}
+        with open(paths[1]) as f:
+            for i, line in enumerate(f, 1):
+                row = json.loads(line)
+                history.setdefault(run_label(row.pop("variant"), int(row.pop("seed"))),
+                                   []).append(row)
+    except (ValueError, KeyError) as e:
+        raise StudyError(f"{run_dir}: malformed study file ({type(e).__name__}: {e})") from e
+    return results, history
+
+
 def mean_se(values) -> dict:
     """Mean and standard error (sample standard deviation / sqrt(n); 0 for one value)."""
     v = np.asarray(values, np.float64)

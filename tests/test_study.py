@@ -14,7 +14,7 @@ from oll.checkpoint import CheckpointError
 from oll.curriculum import Curriculum, CurriculumError
 from oll.logging import study_curves
 from oll.runner import run_curriculum
-from oll.study import StudyError, mean_se, run_ancestors_then_study, run_study
+from oll.study import StudyError, load_study, mean_se, run_ancestors_then_study, run_study
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CUR = os.path.join(ROOT, "configs/curriculum/synthetic.yaml")
@@ -75,6 +75,14 @@ def test_results_table_and_figure(tmp_path, store):
     assert len(rows) == 3 * 3 * 15 and {r["variant"] for r in rows} == {"seam", "sll", "cll"}
     c = study_curves(st.history)["seam"]
     assert c["runs"] == 3 and len(c["mean"]) == 15 and np.all(c["se"] >= 0)
+    # what notebooks/figure4.ipynb reads back: the same results and rows
+    res2, hist2 = load_study(str(d))
+    assert res2 == res and _trace(hist2["cll/s2"]) == _trace(st.history["cll/s2"])
+    (d / "metrics.jsonl").write_text("{not json\n")
+    with pytest.raises(StudyError, match="malformed"):
+        load_study(str(d))
+    with pytest.raises(StudyError, match="not found"):
+        load_study(str(tmp_path / "nowhere"))
 
 
 def test_resume_at_every_checkpoint_ends_identical(tmp_path, store):
