@@ -48,7 +48,7 @@ def _curriculum(scenarios=2):
 
 def test_every_robot_task_is_declared_with_a_failure_value():
     robot = [n for n in tasks.available() if not n.startswith("synthetic_")]
-    assert sorted(robot) == DECLARED and len(DECLARED) == 16
+    assert sorted(robot) == DECLARED and len(DECLARED) == 18
     assert all(tasks.declaration(n).failure is not None for n in DECLARED)
 
 
@@ -67,7 +67,7 @@ def _covering_key(task, n):
 def test_every_family_has_a_default_null_policy_check():
     defaults = [c for c in NULL_CASES if isinstance(c, str)]
     assert {_family(n) for n in defaults} == {_family(n) for n in DECLARED}
-    assert len(defaults) == len({_family(n) for n in DECLARED}) == 6
+    assert len(defaults) == len({_family(n) for n in DECLARED}) == 7
 
 
 @pytest.mark.parametrize("task_id", NULL_CASES)
@@ -76,8 +76,12 @@ def test_null_policy_scores_the_failure_value(task_id):
     cur = _curriculum(3 if getup else 2)
     layer = next(l for l in cur.layers.values() if l.task == task_id)
     opts = dict(layer.task_options)
-    if getup:
-        opts.update(push_share=1 / 3, walk_share=1 / 3)
+    if getup:  # the getup behaviours pass their primitive's start options on
+        shares = dict(push_share=1 / 3, walk_share=1 / 3)
+        if hasattr(tasks.declaration(task_id).config, "getup_options"):
+            opts["getup_options"] = {**opts.get("getup_options", {}), **shares}
+        else:
+            opts.update(shares)
     task = tasks.make(task_id, cur, layer, **opts)
     failure = task.info["failure"]
     key = _covering_key(task, 3) if getup else jax.random.PRNGKey(0)

@@ -4,14 +4,15 @@ One module per task family, each task one declaration (a frozen config of typed 
 its builder, its fitness): ``getup`` (GetUp_Front/Back_Primitive), ``kick`` (the six kick
 primitives), ``goto`` (Walk_GoToTarget, Walk_Sprint on a walk course), ``dribble``
 (Walk_PositionToDribble), ``approach`` (Walk_ApproachToKick), ``kick_behavior`` (the four
-kick behaviours: approach, then kick). Shared: ``base`` (body type, physics options), ``starts`` (start samplers),
+kick behaviours: approach, then kick), ``getup_behavior`` (the two getup behaviours: get
+up, then walk). Shared: ``base`` (body type, physics options), ``starts`` (start samplers),
 ``measure`` (every trial measurement, also used by the MuJoCo C replays), ``fitness``
 (Appendix A's formulas), ``common`` (world, policy, recorder, batched evaluation),
 ``course`` (the walk-course format and score), ``walking`` (the walking agent:
 walk engine, walk-set switching, getups after a fall), ``blocks`` (real defaults, bounds and scales of the curriculum's skill and walk blocks).
 """
 from envs.tasks import (  # noqa: F401  (registers tasks and providers)
-    approach, blocks, dribble, getup, goto, kick, kick_behavior)
+    approach, blocks, dribble, getup, getup_behavior, goto, kick, kick_behavior)
 from oll.tasks import register_defaults
 
 

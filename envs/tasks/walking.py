@@ -41,6 +41,7 @@ WALK = 0  # modes
 FALLEN = 1
 GETTING_UP = 2
 RECOVERING = 3
+HELD = 4  # a trial that starts falling: hold ``hold`` until the fall is detected
 
 
 @struct.dataclass
@@ -135,11 +136,12 @@ def make_walk_agent(eng: W.WalkEngine, cfg: AgentConfig = AgentConfig()):
         idx = B.select_walk_set(pose, g, jnp.where(with_ball, ball, jnp.full(2, 1e3)),
                                 s.dribble & ~aligned, s.approach, goto)
         ws, q_walk = eng.step(jax.tree.map(lambda x: x[idx], s.sets), s.walk, cmd, obs)
-        # -- falls and getups
+        # -- falls and getups (a HELD start's fall is detected, not counted in ``falls``)
         walking = s.mode == WALK
         new_fall = walking & s.run & accel_fallen(accel)
+        held_fall = (s.mode == HELD) & accel_fallen(accel)
         still = jnp.linalg.norm(obs.gyro.reshape(3)) < cfg.still_rate
-        begin = (s.mode == FALLEN) & (still | (t - s.since >= cfg.max_wait - 1e-6))
+        begin = (s.mode == FALLEN) & s.run & (still | (t - s.since >= cfg.max_wait - 1e-6))
         face_down = accel[0] < 0.0
         chosen = jax.tree.map(lambda a, b: jnp.where(face_down, a, b), s.front, s.back)
         getup = jax.tree.map(lambda a, b: jnp.where(begin, a, b),
@@ -147,7 +149,7 @@ def make_walk_agent(eng: W.WalkEngine, cfg: AgentConfig = AgentConfig()):
         gst, g_targets, g_scales = engine.step(getup)
         done = (s.mode == GETTING_UP) & getup.done
         recovered = (s.mode == RECOVERING) & (t - s.since >= cfg.recover - 1e-6)
-        mode = jnp.where(new_fall, FALLEN, s.mode)
+        mode = jnp.where(new_fall | held_fall, FALLEN, s.mode)
         mode = jnp.where(begin, GETTING_UP, mode)
         mode = jnp.where(done, RECOVERING, mode)
         mode = jnp.where(recovered, WALK, mode)
@@ -159,6 +161,7 @@ def make_walk_agent(eng: W.WalkEngine, cfg: AgentConfig = AgentConfig()):
         # -- command
         in_getup = (s.mode == GETTING_UP) | (s.mode == RECOVERING) | begin
         targets = jnp.where(walking, q_walk, jnp.where(in_getup, g_targets, obs.q))
+        targets = jnp.where(s.mode == HELD, s.hold, targets)
         scales = jnp.where(in_getup & ~walking, g_scales, jnp.ones_like(g_scales))
         targets = jnp.where(s.run, targets, s.hold)
         scales = jnp.where(s.run, scales, jnp.ones_like(scales))
@@ -172,17 +175,19 @@ def make_walk_agent(eng: W.WalkEngine, cfg: AgentConfig = AgentConfig()):
 
 def agent_state(eng, sets, front, back, course, settle_cycles: int, hold, run=True,
                 dribble=False, goal=(0.0, 0.0), approach=False, approach_params=(0.0,) * 7,
-                kick_offset=(0.0, 0.0)) -> WalkAgentState:
+                kick_offset=(0.0, 0.0), held=False) -> WalkAgentState:
     """A fresh agent state; ``course`` holds one leg's ``kind``, ``target`` (world xy),
     ``start``, ``end`` (course cycles; the course begins after ``settle_cycles``), or is
-    None (no course: the ball tasks, which ``dribble`` or ``approach`` instead)."""
+    None (no course: the ball tasks, which ``dribble`` or ``approach`` instead). ``held``:
+    the trial starts falling (the getup behaviours); the agent holds ``hold`` until it
+    detects the fall, then gets up as after any fall (the null policy never gets up)."""
     f = jnp.float32
     if course is None:  # one padding segment: never active
         course = {"kind": jnp.full((1,), -1, jnp.int32), "target": jnp.zeros((1, 2), f),
                   "start": jnp.zeros((1,), jnp.int32), "end": jnp.zeros((1,), jnp.int32)}
     return WalkAgentState(
         walk=eng.init(), sets=sets, front=front, back=back, getup=front,
-        mode=jnp.int32(WALK), accel=jnp.asarray(common.STAND_ACCEL, f), since=f(0.0),
+        mode=jnp.int32(HELD if held else WALK), accel=jnp.asarray(common.STAND_ACCEL, f), since=f(0.0),
         falls=jnp.int32(0), cycle=jnp.int32(-settle_cycles),
         kind=jnp.asarray(course["kind"], jnp.int32), target=jnp.asarray(course["target"], f),
         start=jnp.asarray(course["start"], jnp.int32), end=jnp.asarray(course["end"], jnp.int32),
