@@ -55,8 +55,10 @@ def test_starts_are_the_primitives_and_identity_carries_them(front):
     assert task.info["start_kinds"] == prim.info["start_kinds"]
     rc = tasks.resolved_config("getup_front_behavior", getup_options={"push_share": 0.9,
                                                                        "walk_share": 0.1})
-    assert rc["primitive_config"]["push_share"] == 0.9
-    assert rc["primitive_config"]["walking_states"] != ""
+    prim_rc = {k: v for k, v in rc.items() if k.startswith("primitive_config")}
+    assert prim_rc and any(v == 0.9 for k, v in prim_rc.items() if k.endswith("push_share")), rc
+    assert any(v not in ("", "unused") for k, v in prim_rc.items()
+               if k.endswith("walking_states")), rc
     with pytest.raises(tasks.TaskError, match="push_share"):
         tasks.make("getup_front_behavior", cur, cur.layers["GetUp_Front_Behavior"],
                    getup_options={"push_share": 2.0})

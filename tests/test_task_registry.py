@@ -48,7 +48,7 @@ def test_bad_options_name_the_task_and_its_fields():
                                                      r"'blok'.*known options: \['block'"):
         tasks.resolved_config("synthetic_sub", blok="a", target_seed=1)
     with pytest.raises(tasks.TaskError, match="not implemented; available tasks"):
-        tasks.resolved_config("getup_front_behavior")
+        tasks.resolved_config("kickoff_kick_behavior")
 
 
 def test_every_declared_task_opens_blocks_of_the_curriculum():
@@ -57,7 +57,14 @@ def test_every_declared_task_opens_blocks_of_the_curriculum():
     for name in tasks.declarations():
         cfg = tasks.configure(name)
         assert set(cfg.blocks()) <= set(spec["blocks"]), name
-        assert set(cfg.blocks()) <= set(used[name].get("open", [])), name
+        # a primitive opens its blocks; a behaviour reopens them (PLLR, CILB) or reads them
+        # from a layer it uses
+        layer = used[name]
+        by_name = {l["name"]: l for l in spec["layers"]}
+        reach = set(layer.get("open", [])) | set(layer.get("reopen", []))
+        for u in layer.get("uses", []):
+            reach |= set(by_name[u].get("open", []))
+        assert set(cfg.blocks()) <= reach, name
 
 
 def test_walk_blocks_get_real_bounds_and_kick_offsets_are_capped():

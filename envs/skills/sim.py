@@ -281,15 +281,19 @@ def task_config(task_id: str, **options):
 
 
 def task_of_skill(skill_name: str, task: Optional[str] = None) -> str:
-    """The declared task that trains library skill ``skill_name`` (the first one whose
-    ``skill`` and block are the skill's own, e.g. kick_long_primitive for kick_long), or
-    ``task`` after checking that it trains that skill."""
+    """The declared task that trains library skill ``skill_name`` standing alone (the first
+    one whose ``skill`` and block are the skill's own, e.g. kick_long_primitive for
+    kick_long), or ``task`` after checking that it trains that skill. The behaviours that
+    run a skill inside the walking agent (kick and getup behaviours) are not such tasks:
+    ``scripts/evaluate.py ball`` replays those."""
     from oll import tasks
 
     import envs.tasks  # noqa: F401
+    from envs.tasks.walking import WalkTaskConfig
 
     decls = tasks.declarations()
-    mine = [n for n, d in decls.items() if getattr(d.config, "skill", None) == skill_name]
+    mine = [n for n, d in decls.items() if getattr(d.config, "skill", None) == skill_name
+            and not isinstance(d.config, WalkTaskConfig)]
     if task is not None:
         if task not in mine:
             raise KeyError(f"task {task!r} does not train {skill_name!r}; tasks: {mine}")
