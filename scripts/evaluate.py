@@ -3,11 +3,11 @@
     python scripts/evaluate.py walk --body-type 0 --command 0.3,0,0 --seconds 10 --json
     python scripts/evaluate.py getup_front --body-type 0 --json
     python scripts/evaluate.py course --course configs/courses/gototarget.json --json
-    python scripts/evaluate.py ball --layer Kick_Fast_Behavior --scenarios 4 --json
+    python scripts/evaluate.py agent --layer Kick_Fast_Behavior --scenarios 4 --json
 
 The first argument picks the behaviour; the rest is that behaviour's own command line
-(`walk` is handled by `envs.walk_cli`, `course` by `envs.tasks.course_cli`, `ball` (the
-dribble, approach and kick-behaviour tasks) by `envs.tasks.ball_cli`, skills by
+(`walk` is handled by `envs.walk_cli`, `course` by `envs.tasks.course_cli`, `agent` (the
+walking-agent tasks: dribble, approach, kick and getup behaviours) by `envs.tasks.agent_cli`, skills by
 `envs.skills.cli`). Files given with
 `--params` are read first (``oll.params.read_param_lines``); a bad one, or a name the
 behaviour does not have, ends the run with a one-line error and exit status 2.
@@ -54,8 +54,8 @@ def main(argv=None):
             return importlib.import_module("envs.walk_cli").main(rest)
         if what == "course":
             return importlib.import_module("envs.tasks.course_cli").main(rest)
-        if what == "ball":
-            return importlib.import_module("envs.tasks.ball_cli").main(rest)
+        if what == "agent":
+            return importlib.import_module("envs.tasks.agent_cli").main(rest)
         return importlib.import_module("envs.skills.cli").main(what, rest)
     except (ParamError, SkillSyntaxError) as e:  # bad --params or skill files: one line
         print(f"error: {e}", file=sys.stderr)

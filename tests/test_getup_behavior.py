@@ -47,6 +47,10 @@ def test_score_is_appendix_a(front):
     assert float(f) == pytest.approx(-2.0 - 5.0, abs=0.03)
     f, _ = score(_record(task, stand_at=99.0))  # never stood: the failure value
     assert float(f) == pytest.approx(task.info["failure"]) == -4.0
+    rec = _record(task, stand_at=99.0)  # a failed getup the agent takes for a new fall
+    rec["falls"] = rec["falls"].at[-50:].set(1)
+    f, m = score(rec)
+    assert float(f) == -4.0 and float(m["fell_after_standing"]) == 0.0
 
 
 def test_starts_are_the_primitives_and_identity_carries_them(front):

@@ -285,7 +285,7 @@ def task_of_skill(skill_name: str, task: Optional[str] = None) -> str:
     one whose ``skill`` and block are the skill's own, e.g. kick_long_primitive for
     kick_long), or ``task`` after checking that it trains that skill. The behaviours that
     run a skill inside the walking agent (kick and getup behaviours) are not such tasks:
-    ``scripts/evaluate.py ball`` replays those."""
+    ``scripts/evaluate.py agent`` replays those."""
     from oll import tasks
 
     import envs.tasks  # noqa: F401

@@ -16,7 +16,9 @@ Trial:
 
 Fitness (Appendix A, T4.1/T4.2): ``-timeNotStanding - (fell over after standing ? 5)``.
 timeNotStanding is the primitive's measurement over its window from the fall's detection.
-A fall after standing is any fall the agent detects once it walks again.
+A fall after standing is a fall the agent detects once it walks again, after the robot
+stood at some moment since the first fall (a getup that never stood is not "after
+standing": its time not standing already scores it).
 
 The null policy never gets up (the detection still happens) and scores ``-window``, the
 primitive's failure value.
@@ -109,16 +111,21 @@ def build_getup_behavior(curriculum, layer, cfg: GetupBehaviorConfig):
 
     def score(rec):
         mm = measure.getup(rec, common.trigger_time(rec, "detected"), window)
-        fell_after = rec["falls"][-1] > 0
+        stood = jnp.any(jnp.asarray(rec["standing"], bool) & jnp.asarray(rec["detected"], bool))
+        fell_after = stood & (rec["falls"][-1] > 0)
         f = F.getup(mm["time_not_standing"]) - FELL_AFTER_STANDING * fell_after
         return f, {**{k: jnp.asarray(v, f32) for k, v in mm.items()},
                    "fell_after_standing": fell_after.astype(f32)}
 
-    def one(theta, key, run):
+    def state_start(theta, key, run=True):
+        """(qpos, qvel, agent state) of one scenario: the primitive's start, the agent."""
         k_start, k_course = jax.random.split(key)
         q, v, hold = prim.info["sample_start"](theta, k_start)
+        return q, v, make_agent(theta, k_course, q, hold, run)
+
+    def one(theta, key, run):
+        q, v, ps = state_start(theta, key, run)
         d = starts.forward(mx, q, v)
-        ps = make_agent(theta, k_course, d.qpos, hold, run)
         _, rec = rollout_world(mx, parts.policy, None, init_state(mx, d, ps), n_cycles,
                                record=record, n_substeps=parts.n_sub)
         return score(rec)
@@ -136,7 +143,7 @@ def build_getup_behavior(curriculum, layer, cfg: GetupBehaviorConfig):
     info = {"body_type": cfg.body_type, "cycles": n_cycles, "failure": -window,
             "start_kind": start_kind, "start_kinds": prim.info["start_kinds"],
             "policy": parts.policy, "score": score, "record": record, "stand": parts.stand,
-            "skill": prim.info["skill"]}
+            "skill": prim.info["skill"], "state_start": state_start}
     return tasks.Task(layer.task, evaluate, n, info)
 
 

@@ -1,15 +1,21 @@
-"""``scripts/evaluate.py ball``: replay a ball task in MuJoCo C and print its measurements.
+"""``scripts/evaluate.py agent``: replay a walking-agent task in MuJoCo C and print its
+measurements.
 
-    python scripts/evaluate.py ball --layer Kick_Fast_Behavior --json
-    python scripts/evaluate.py ball --layer Walk_ApproachToKick --params runs/x/params/all.txt \\
+    python scripts/evaluate.py agent --layer Kick_Fast_Behavior --json
+    python scripts/evaluate.py agent --layer Walk_ApproachToKick --params runs/x/params/all.txt \\
         --scenarios 8 --seed 3 --json
-    python scripts/evaluate.py ball --layer Kick_Fast_Behavior --video kick.mp4
+    python scripts/evaluate.py agent --layer GetUp_Front_Behavior --video getup.mp4
 
-The ball tasks are Walk_PositionToDribble, Walk_ApproachToKick and the four kick behaviours.
-Their starts, agent, record and score are the training task's own: the same
-``sample_start``, ``make_agent``, policy function, ``record`` and ``score``, so one
-measurement serves both. Only the physics is MuJoCo C instead of MJX. Scenario i starts
-from ``sample_start(fold_in(PRNGKey(seed), i))``.
+The tasks it replays are those whose agent is the walking agent, apart from the walk
+courses (``scripts/evaluate.py course``):
+- the ball tasks: Walk_PositionToDribble, Walk_ApproachToKick and the four kick behaviours,
+  whose robot and ball are placed from ``sample_start(key) -> (pose, ball)``;
+- the getup behaviours, started from the MJX start state itself
+  (``state_start(theta, key) -> (qpos, qvel, agent)``).
+
+Their starts, agent, record and score are the training task's own (the same functions), so
+one measurement serves both. Only the physics is MuJoCo C instead of MJX. Scenario i starts
+from key ``fold_in(PRNGKey(seed), i)``.
 
 ``--params`` files (registry names, e.g. a run's ``params/all.txt``) are applied over the
 defaults; ``--option key=value`` sets a task option. Prints per scenario the task's metrics and its fitness, and their means.
@@ -41,13 +47,24 @@ def replay(task, m, theta, key, frames=None, renderer=None, camera=None, every=2
     from envs import field
     from envs.nao.sim import CSim
 
+    import mujoco
+
     info = task.info
-    pose, ball = (np.asarray(x, float) for x in info["sample_start"](key))
     sim = CSim(m)
-    sim.beam(pose[None], joint_q=np.asarray(info["stand"])[None],
-             ball=np.array([ball[0], ball[1], field.BALL_RADIUS]))
-    q0 = jnp.asarray(sim.d.qpos[sim.L.qadr.reshape(-1)], jnp.float32)
-    ps = info["make_agent"](jnp.asarray(theta, jnp.float32), q0, True)
+    th = jnp.asarray(theta, jnp.float32)
+    if "state_start" in info:  # the start state itself (the getup behaviours' falls)
+        q, v, ps = info["state_start"](th, key)
+        mujoco.mj_resetData(m, sim.d)
+        sim.d.qpos[:] = np.asarray(q, np.float64)
+        sim.d.qvel[:] = np.asarray(v, np.float64)
+        mujoco.mj_forward(m, sim.d)
+        sim._start()
+    else:
+        pose, ball = (np.asarray(x, float) for x in info["sample_start"](key))
+        sim.beam(pose[None], joint_q=np.asarray(info["stand"])[None],
+                 ball=np.array([ball[0], ball[1], field.BALL_RADIUS]))
+        q0 = jnp.asarray(sim.d.qpos[sim.L.qadr.reshape(-1)], jnp.float32)
+        ps = info["make_agent"](th, q0, True)
     policy, record = _jitted(info["policy"]), _recorder(info["record"])
     obs, rows = sim.obs, []
     for i in range(info["cycles"]):
@@ -92,12 +109,12 @@ def _jitted(fn):
     return _JIT[fn]
 
 
-def evaluate_ball_task(layer: str, param_files=(), body_type: int = 0, scenarios: int = 4,
+def evaluate_agent_task(layer: str, param_files=(), body_type: int = 0, scenarios: int = 4,
                        seed: int = 0, video=None, fps: int = 25,
                        curriculum: str = "configs/curriculum/oll2014.yaml",
                        task_options: dict | None = None) -> dict:
-    """Replay ``scenarios`` scenarios of ball task ``layer`` in MuJoCo C (``task_options``
-    over the layer's own)."""
+    """Replay ``scenarios`` scenarios of walking-agent task ``layer`` in MuJoCo C
+    (``task_options`` over the layer's own)."""
     import jax
     import numpy as np
 
@@ -106,12 +123,13 @@ def evaluate_ball_task(layer: str, param_files=(), body_type: int = 0, scenarios
 
     cur, lay, options, task = build_layer(curriculum, layer, body_type=body_type,
                                           task_options=task_options, scenarios=scenarios)
-    if not task.info.get("ball_task"):
-        raise SystemExit(f"error: layer {layer!r} (task {lay.task!r}) is not a ball task "
-                         "(dribble, approach or kick behaviour)")
+    if not (task.info.get("ball_task") or "state_start" in task.info):
+        raise SystemExit(f"error: layer {layer!r} (task {lay.task!r}) is not a walking-agent "
+                         "task (dribble, approach, kick or getup behaviour; walk courses: "
+                         "scripts/evaluate.py course)")
     reg = cur.registry
     theta = reg.read_param_files(list(param_files)) if param_files else reg.defaults
-    m = common.world(body_type, 1, True, options.get("physics"))[0]
+    m = common.world(body_type, 1, bool(task.info.get("ball_task")), options.get("physics"))[0]
     frames = renderer = camera = None
     every = 1
     if video:
@@ -139,7 +157,7 @@ def evaluate_ball_task(layer: str, param_files=(), body_type: int = 0, scenarios
 
 
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(prog="evaluate.py ball", description=__doc__.split("\n")[0])
+    p = argparse.ArgumentParser(prog="evaluate.py agent", description=__doc__.split("\n")[0])
     p.add_argument("--layer", default="Kick_Fast_Behavior")
     p.add_argument("--params", action="append", default=[])
     p.add_argument("--body-type", type=int, default=0)
@@ -157,7 +175,7 @@ def main(argv=None) -> int:
     from envs.tasks.build import parse_option
 
     options = dict(parse_option(kv, "--option") for kv in a.option)
-    out = evaluate_ball_task(a.layer, a.params, a.body_type, a.scenarios, a.seed, a.video,
+    out = evaluate_agent_task(a.layer, a.params, a.body_type, a.scenarios, a.seed, a.video,
                              task_options=options)
     print_result(out, a.json)
     return 0
