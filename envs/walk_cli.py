@@ -191,6 +191,42 @@ def write_video(path, frames, fps):
                 w.append_data(f)
 
 
+def walk_set_params(body_type: int, set_name: str = "default", path=None, tie="auto"):
+    """The WalkParams of walk set ``set_name`` with a parameter file's values over it.
+
+    The file may use the release's names (``utwalk_phase_length``), plain names, or a run's
+    registry names (``walk_goto.phase_length``: only the block of ``set_name`` is read).
+    ``tie``: ``"on"`` sets max_step_size_y to max_step_size_x (as the walk tasks learn it),
+    ``"auto"`` does so when the file gave a registry walk block. An unknown walk parameter
+    is a ``ValueError`` naming the closest; an unreadable file a ``ParamError``."""
+    import difflib
+
+    from envs import walk
+    from envs.tasks.blocks import WALK_BLOCKS
+
+    d = walk.walk_param_dict(body_type, set_name)
+    from_registry = False
+    if path:
+        extra = walk._read_param_file(path)
+        pre = walk.SET_PREFIXES.get(set_name, "")
+        mine = [b for b, which in WALK_BLOCKS.items() if which == set_name]
+        for k, v in extra.items():
+            if "." in k:  # a run's registry name: block.parameter
+                block, k = k.split(".", 1)
+                if block not in mine:
+                    continue
+                from_registry = True
+            k = k[len(pre):] if pre and k.startswith(pre) else k
+            if k not in walk.ALL_PARAM_NAMES:
+                close = difflib.get_close_matches(k, walk.ALL_PARAM_NAMES, n=3)
+                raise ValueError(f"unknown walk parameter {k!r} in {path}"
+                                 + (f" (closest: {', '.join(close)})" if close else ""))
+            d[k] = v
+    if tie == "on" or (tie == "auto" and from_registry):
+        d["max_step_size_y"] = d["max_step_size_x"]
+    return walk.WalkParams.from_dict(d)
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="evaluate.py walk", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -217,42 +253,14 @@ def main(argv=None) -> int:
             os.environ.setdefault("PYOPENGL_PLATFORM", "osmesa")
 
     with contextlib.redirect_stdout(io.StringIO()):  # mujoco/jax import chatter
-        from envs import walk
+        from envs import walk  # noqa: F401
+    from oll.params import ParamError
 
-    d = walk.walk_param_dict(args.body_type, args.set)
-    if args.params:
-        import difflib
-
-        from oll.params import ParamError
-
-        try:
-            extra = walk._read_param_file(args.params)
-        except ParamError as e:
-            print(f"error: {e}", file=sys.stderr)
-            return 2
-        from envs.tasks.blocks import WALK_BLOCKS
-
-        pre = walk.SET_PREFIXES.get(args.set, "")
-        mine = [b for b, which in WALK_BLOCKS.items() if which == args.set]
-        from_registry = False
-        for k, v in extra.items():
-            if "." in k:  # a run's registry name: block.parameter
-                block, k = k.split(".", 1)
-                if block not in mine:
-                    continue
-                from_registry = True
-            k = k[len(pre):] if pre and k.startswith(pre) else k
-            if k not in walk.ALL_PARAM_NAMES:
-                close = difflib.get_close_matches(k, walk.ALL_PARAM_NAMES, n=3)
-                print(f"error: unknown walk parameter {k!r} in {args.params}"
-                      + (f" (closest: {', '.join(close)})" if close else ""), file=sys.stderr)
-                return 2
-            d[k] = v
-        if args.tie_step_xy == "auto" and from_registry:
-            d["max_step_size_y"] = d["max_step_size_x"]
-    if args.tie_step_xy == "on":
-        d["max_step_size_y"] = d["max_step_size_x"]
-    params = walk.WalkParams.from_dict(d)
+    try:
+        params = walk_set_params(args.body_type, args.set, args.params, args.tie_step_xy)
+    except (ValueError, ParamError) as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
 
     frames = renderer = camera = None
     every = 1

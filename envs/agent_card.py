@@ -1,0 +1,211 @@
+"""The agent card: what one parameter vector does, behaviour by behaviour, in MuJoCo C.
+
+``agent_card(param_files)`` replays every behaviour of the 2014 agent with the project's
+own replay code and measurement, so each number means what it means in training
+(``envs.tasks.measure`` through the replays):
+
+- walk: per learned walk set (goto, sprint, positioning, approach), 10 s from a stop at the
+  largest command forward, backward, sideways and turning (``envs.walk_cli.run_walk``):
+  the mean body-frame velocity reached and falls;
+- course: Walk_GoToTarget and Walk_Sprint on the held-out course (``scripts/evaluate.py
+  course``): score (Appendix C.1), falls, targets reached;
+- getup: GetUp_Front and GetUp_Back from a push, from placed lying and out of walking
+  (``envs.skills.cli.evaluate``): time not standing in the 4 s window, standing at the end;
+- kick: each kick standing behind the ball (the primitives' trial): kicked, forward
+  distance, kick time; and Kick_Fast_Behavior after a walk approach (``scripts/evaluate.py
+  agent``): mean fitness, kicks, distance over ``approach_scenarios`` starts;
+- kickoff: KickOff_Kick standing: kicked, forward distance, goal.
+
+Missing parameters keep the hand-written defaults, so ``agent_card([])`` is the card of the
+hand-written agent. ``quick=True`` measures one command, one start and one kick of each
+kind, for tests and CPU previews.
+"""
+from __future__ import annotations
+
+import contextlib
+import io
+import os
+import tempfile
+import time
+
+CURRICULUM = "configs/curriculum/oll2014.yaml"
+WALK_COMMANDS = {"forward": (1.0, 0.0, 0.0), "backward": (-1.0, 0.0, 0.0),
+                 "sideways": (0.0, 1.0, 0.0), "turn": (0.0, 0.0, 2.0)}
+WALK_SETS = {"goto": "default", "sprint": "sprint", "positioning": "positioning",
+             "approach": "approach"}
+GETUP_STARTS = ("pushed", "lying", "walking")
+KICKS = {"kick_fast": None, "kick_long": None, "kick_high": "kick_high_primitive",
+         "kick_low": "kick_low_primitive"}
+
+
+def _merged_param_file(param_files) -> str | None:
+    """One file holding every given file's lines in order (later files win), or None."""
+    if not param_files:
+        return None
+    fd, path = tempfile.mkstemp(suffix=".txt", prefix="agent_card_")
+    with os.fdopen(fd, "w") as out:
+        for p in param_files:
+            with open(p) as f:
+                out.write(f.read().rstrip("\n") + "\n")
+    return path
+
+
+def _skill_param_file(merged, skill, block, body_type) -> list:
+    """A skill parameter file (skill ``$names``) from the merged registry file, or []."""
+    if merged is None:
+        return []
+    from envs.skills.compiler import load_skill
+    from envs.tasks.export import skill_values
+    from oll.params import read_param_file
+
+    values = {n: v for n, v, _ in read_param_file(merged)}
+    out = skill_values(values, load_skill(skill, body_type), block)
+    if not out:
+        return []
+    fd, path = tempfile.mkstemp(suffix=".params", prefix=f"{skill}_")
+    with os.fdopen(fd, "w") as f:
+        f.write("".join(f"{k}\t{v!r}\n" for k, v in out.items()))
+    return [path]
+
+
+def walk_section(merged, body_type, quick):
+    from envs.walk_cli import WalkSim, run_walk, walk_set_params
+
+    sim, out = WalkSim(body_type), {}
+    sets = {"goto": "default"} if quick else WALK_SETS
+    commands = {"forward": WALK_COMMANDS["forward"]} if quick else WALK_COMMANDS
+    for label, set_name in sets.items():
+        params = walk_set_params(body_type, set_name, merged)
+        row = {}
+        for cmd_name, cmd in commands.items():
+            with contextlib.redirect_stdout(io.StringIO()):
+                r = run_walk(body_type, params, cmd, seconds=10.0, settle=1.0, sim=sim)
+            v = r["mean_body_velocity"]
+            row[cmd_name] = {"speed": round(abs(v[2] if cmd_name == "turn" else
+                                                v[0] if cmd_name in ("forward", "backward")
+                                                else v[1]), 4),
+                             "falls": r["falls"]}
+        out[label] = row
+    return out
+
+
+def course_section(merged, body_type, quick):
+    from envs.tasks.course_cli import evaluate_course
+
+    out = {}
+    for layer in ("Walk_GoToTarget",) if quick else ("Walk_GoToTarget", "Walk_Sprint"):
+        r = evaluate_course("forward10" if quick else "heldout", layer,
+                            [merged] if merged else [], body_type)
+        out[layer] = {k: r[k] for k in ("course", "score", "falls", "targets_reached",
+                                        "targets", "mean_speed")}
+    return out
+
+
+def getup_section(merged, body_type, quick):
+    from envs.skills.cli import evaluate
+
+    out = {}
+    for skill in ("getup_front", "getup_back"):
+        files = _skill_param_file(merged, skill, skill, body_type)
+        rows = {}
+        for start in ("pushed",) if quick else GETUP_STARTS:
+            with contextlib.redirect_stdout(io.StringIO()):
+                met, _, _ = evaluate(skill, body_type, param_files=files, start=start)
+            rows[start] = {"time_not_standing": round(met["time_not_standing"], 3),
+                           "standing_at_end": bool(met["standing_at_end"])}
+        out[skill] = rows
+    return out
+
+
+def kick_section(merged, body_type, quick, approach_scenarios):
+    from envs.skills.cli import evaluate
+    from envs.tasks.agent_cli import evaluate_agent_task
+
+    out = {}
+    for skill, task in (("kick_fast", None),) if quick else KICKS.items():
+        block = task.replace("_primitive", "") if task else skill
+        files = _skill_param_file(merged, "kick_long" if task else skill, block, body_type)
+        with contextlib.redirect_stdout(io.StringIO()):
+            met, _, _ = evaluate("kick_long" if task else skill, body_type, param_files=files,
+                                 task=task)
+        out[block] = {k: (bool(met[k]) if k == "kicked" else round(float(met[k]), 3))
+                      for k in ("kicked", "dist_forward", "kick_time", "fitness")}
+    r = evaluate_agent_task("Kick_Fast_Behavior", [merged] if merged else [], body_type,
+                            1 if quick else approach_scenarios)
+    out["kick_fast_after_approach"] = {
+        k: r["mean"][k] for k in ("fitness", "kick_started", "kicked", "ran_into_ball", "fell",
+                                  "dist_forward", "approach_time")}
+    out["kick_fast_after_approach"]["scenarios"] = len(r["scenarios"])
+    return out
+
+
+def kickoff_section(merged, body_type):
+    from envs.skills.cli import evaluate
+
+    files = _skill_param_file(merged, "kickoff_kick", "kickoff_kick", body_type)
+    with contextlib.redirect_stdout(io.StringIO()):
+        met, _, _ = evaluate("kickoff_kick", body_type, param_files=files)
+    return {"kicked": bool(met["kicked"]), "in_goal": bool(met["in_goal"]),
+            "dist_forward": round(float(met["dist_forward"]), 3)}
+
+
+def agent_card(param_files=(), body_type: int = 0, quick: bool = False,
+               approach_scenarios: int = 8) -> dict:
+    """The card (see the module docstring) of ``param_files`` over the defaults."""
+    t0 = time.perf_counter()
+    merged = _merged_param_file(list(param_files))
+    try:
+        card = {"params": list(param_files), "body_type": body_type, "quick": quick,
+                "walk": walk_section(merged, body_type, quick),
+                "course": course_section(merged, body_type, quick),
+                "getup": getup_section(merged, body_type, quick),
+                "kick": kick_section(merged, body_type, quick, approach_scenarios)}
+        if not quick:
+            card["kickoff"] = kickoff_section(merged, body_type)
+    finally:
+        if merged:
+            os.unlink(merged)
+    card["wall_seconds"] = round(time.perf_counter() - t0, 1)
+    return card
+
+
+def card_markdown(card: dict, title: str = "Agent card") -> str:
+    """The card as markdown tables, one per behaviour."""
+    lines = [f"# {title}\n", f"Parameters: {', '.join(card['params']) or 'hand-written defaults'}"
+             f"; body type {card['body_type']}; MuJoCo C"
+             f"{' (quick)' if card['quick'] else ''}; {card['wall_seconds']} s.\n"]
+    cmds = list(next(iter(card["walk"].values())))
+    lines += ["## Walk (10 s from a stop, largest command; m/s, turn rad/s)\n",
+              "| set | " + " | ".join(cmds) + " |", "|---|" + "---:|" * len(cmds)]
+    for s, row in card["walk"].items():
+        lines.append(f"| {s} | " + " | ".join(
+            f"{row[c]['speed']:.3f}{' (fell)' if row[c]['falls'] else ''}" for c in cmds) + " |")
+    lines += ["\n## Walk courses\n", "| layer | course | score | falls | targets reached |",
+              "|---|---|---:|---:|---:|"]
+    for layer, r in card["course"].items():
+        lines.append(f"| {layer} | {r['course']} | {r['score']:.3f} | {int(r['falls'])} | "
+                     f"{int(r['targets_reached'])}/{int(r['targets'])} |")
+    lines += ["\n## Getups (time not standing in the 4 s window; standing at the end)\n",
+              "| getup | start | time not standing (s) | standing at end |", "|---|---|---:|---|"]
+    for g, rows in card["getup"].items():
+        for start, r in rows.items():
+            lines.append(f"| {g} | {start} | {r['time_not_standing']:.2f} | "
+                         f"{'yes' if r['standing_at_end'] else 'no'} |")
+    lines += ["\n## Kicks\n", "| kick | kicked | forward (m) | kick time (s) | fitness |",
+              "|---|---|---:|---:|---:|"]
+    for k, r in card["kick"].items():
+        if k == "kick_fast_after_approach":
+            continue
+        lines.append(f"| {k} (standing) | {'yes' if r['kicked'] else 'no'} | "
+                     f"{r['dist_forward']:.2f} | {r['kick_time']:.2f} | {r['fitness']:.3f} |")
+    a = card["kick"]["kick_fast_after_approach"]
+    lines.append(f"\nKick_Fast after a walk approach ({a['scenarios']} starts): fitness "
+                 f"{a['fitness']:.3f}, kick started {a['kick_started']:.0%}, kicked "
+                 f"{a['kicked']:.0%}, ran into the ball {a['ran_into_ball']:.0%}, fell "
+                 f"{a['fell']:.0%}, forward {a['dist_forward']:.2f} m, approach "
+                 f"{a['approach_time']:.1f} s.")
+    if "kickoff" in card:
+        k = card["kickoff"]
+        lines.append(f"\nKickoff kick (standing): kicked {'yes' if k['kicked'] else 'no'}, goal "
+                     f"{'yes' if k['in_goal'] else 'no'}, forward {k['dist_forward']:.2f} m.")
+    return "\n".join(lines) + "\n"

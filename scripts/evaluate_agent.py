@@ -1,0 +1,76 @@
+"""The agent card of a run (or of the hand-written agent): every behaviour in MuJoCo C.
+
+    python scripts/evaluate_agent.py runs/oll2014/x --json     # the run's learned values
+    python scripts/evaluate_agent.py --defaults                # the hand-written agent
+    python scripts/evaluate_agent.py runs/x --quick            # one measurement per behaviour
+
+A run's values are its ``params/all.txt`` (a finished curriculum), else its finished
+layers' ``params/<layer>.txt`` in name order. Writes ``agent_card.json`` and
+``agent_card.md`` into the run folder (``--out DIR`` elsewhere) and prints the card
+(``envs.agent_card`` says what is measured).
+"""
+import argparse
+import contextlib
+import glob
+import io
+import json
+import os
+import re
+import sys
+
+
+def run_param_files(run_dir: str) -> list:
+    """The parameter files holding a run's learned values (see the module docstring)."""
+    full = os.path.join(run_dir, "params", "all.txt")
+    if os.path.isfile(full):
+        return [full]
+    layers = [p for p in sorted(glob.glob(os.path.join(run_dir, "params", "*.txt")))
+              if not re.search(r"\.(mean|best|g\d+(\.mean|\.best)?)\.txt$", p)]
+    return layers
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("run_dir", nargs="?")
+    p.add_argument("--defaults", action="store_true", help="the hand-written agent")
+    p.add_argument("--params", action="append", default=[], help="parameter files instead")
+    p.add_argument("--body-type", type=int, default=0, choices=range(5))
+    p.add_argument("--quick", action="store_true")
+    p.add_argument("--approach-scenarios", type=int, default=8)
+    p.add_argument("--out", help="folder for agent_card.json/.md (default: the run folder)")
+    p.add_argument("--json", action="store_true")
+    a = p.parse_args(argv)
+    if a.defaults + bool(a.run_dir) + bool(a.params) != 1:
+        raise SystemExit("error: give a run folder, --params files or --defaults (one of them)")
+    files = list(a.params)
+    if a.run_dir:
+        if not os.path.isdir(a.run_dir):
+            raise SystemExit(f"error: {a.run_dir}: no such run folder")
+        files = run_param_files(a.run_dir)
+        if not files:
+            raise SystemExit(f"error: {a.run_dir}/params holds no learned parameter file")
+    from oll.params import ParamError, read_param_lines
+
+    try:
+        for f in files:
+            read_param_lines(f)
+    except ParamError as e:
+        raise SystemExit(f"error: {e}") from None
+    with contextlib.redirect_stdout(io.StringIO()):
+        from envs.agent_card import agent_card, card_markdown
+    card = agent_card(files, a.body_type, a.quick, a.approach_scenarios)
+    out = a.out or a.run_dir
+    if out:
+        os.makedirs(out, exist_ok=True)
+        for name, text in (("agent_card.json", json.dumps(card, indent=1)),
+                           ("agent_card.md", card_markdown(card))):
+            tmp = os.path.join(out, f".{name}.tmp")
+            with open(tmp, "w") as f:
+                f.write(text)
+            os.replace(tmp, os.path.join(out, name))
+    print(json.dumps(card) if a.json else card_markdown(card))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,41 @@
+"""scripts/evaluate_agent.py: the agent card (every behaviour in MuJoCo C), quick mode on
+the hand-written agent, and its one-line errors."""
+import json
+import os
+import subprocess
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+SCRIPT = os.path.join(ROOT, "scripts", "evaluate_agent.py")
+
+
+def _run(*args):
+    return subprocess.run([sys.executable, SCRIPT, *args], capture_output=True, text=True,
+                          cwd=ROOT, timeout=900)
+
+
+def test_quick_card_of_the_hand_written_agent(tmp_path):
+    r = _run("--defaults", "--quick", "--json", "--out", str(tmp_path))
+    assert r.returncode == 0, r.stderr[-2000:]
+    card = json.loads(r.stdout.strip().splitlines()[-1])
+    assert card == json.loads((tmp_path / "agent_card.json").read_text())
+    fwd = card["walk"]["goto"]["forward"]
+    assert 0.2 < fwd["speed"] < 0.6 and fwd["falls"] == 0  # the hand-tuned set: 0.37 m/s
+    assert card["getup"]["getup_front"]["pushed"]["standing_at_end"]
+    assert card["kick"]["kick_fast"]["kicked"] and card["kick"]["kick_fast"]["dist_forward"] > 0.5
+    md = (tmp_path / "agent_card.md").read_text()
+    assert "| goto |" in md and "Kick_Fast after a walk approach" in md
+
+
+def test_bad_invocations_fail_in_one_line(tmp_path):
+    r = _run()
+    assert r.returncode != 0 and "one of them" in r.stderr
+    r = _run(str(tmp_path / "nowhere"))
+    assert r.returncode != 0 and "no such run folder" in r.stderr
+    (tmp_path / "run" / "params").mkdir(parents=True)
+    r = _run(str(tmp_path / "run"))
+    assert r.returncode != 0 and "no learned parameter file" in r.stderr
+    bad = tmp_path / "bad.txt"
+    bad.write_text("walk_goto.phase_length nan\n")
+    r = _run("--params", str(bad))
+    assert r.returncode != 0 and "bad.txt" in r.stderr.strip().splitlines()[-1]
