@@ -74,10 +74,7 @@ class ApproachConfig(walking.WalkTaskConfig):
 def build_approach(curriculum, layer, cfg: ApproachConfig):
     parts = walking.WalkParts(curriculum, cfg, with_ball=True)
     reg = curriculum.registry
-    sl = reg.block_slice(cfg.params_block)
-    if sl.stop - sl.start != len(walking.APPROACH_PARAMS):
-        raise ValueError(f"params_block {cfg.params_block!r} has {sl.stop - sl.start} "
-                         f"parameters, the approach {len(walking.APPROACH_PARAMS)}")
+    sl = walking.approach_slice(reg, cfg.params_block)
     settle = parts.settle
     n = layer.budget.scenarios
     n_cycles = settle + round(cfg.seconds / CYCLE)

@@ -213,6 +213,21 @@ def scenario_keys(key, n):
     return jax.random.split(key, n)
 
 
+def mean_over_scenarios(one: Callable, n_scenarios: int):
+    """``evaluate(theta, key, run=True)`` from ``one(theta, key, run) -> (f, metrics)`` of one
+    scenario: vmapped over ``n_scenarios`` keys from ``key``, fitness and metrics averaged,
+    plus the scenarios' ``fitness_min`` and ``fitness_max``."""
+
+    def evaluate(theta, key, run=True):
+        f, met = jax.vmap(one, in_axes=(None, 0, None))(
+            theta, scenario_keys(key, n_scenarios), jnp.asarray(run, bool))
+        out = {k: jnp.mean(v) for k, v in met.items()}
+        out["fitness_min"], out["fitness_max"] = jnp.min(f), jnp.max(f)
+        return jnp.mean(f), out
+
+    return evaluate
+
+
 def make_evaluator(mx, n_cycles: int, start_fn: Callable, fitness_fn: Callable,
                    recorder: Recorder, n_scenarios: int):
     """``evaluate(theta, key, run=True)``: start states from ``start_fn(theta, key) ->

@@ -130,12 +130,7 @@ def build_getup_behavior(curriculum, layer, cfg: GetupBehaviorConfig):
                                record=record, n_substeps=parts.n_sub)
         return score(rec)
 
-    def evaluate(theta, key, run=True):
-        f, met = jax.vmap(one, in_axes=(None, 0, None))(
-            theta, common.scenario_keys(key, n), jnp.asarray(run, bool))
-        out = {k: jnp.mean(v) for k, v in met.items()}
-        out["fitness_min"], out["fitness_max"] = jnp.min(f), jnp.max(f)
-        return jnp.mean(f), out
+    evaluate = common.mean_over_scenarios(one, n)
 
     def start_kind(key):
         return prim.info["start_kind"](jax.random.split(key)[0])

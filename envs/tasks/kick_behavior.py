@@ -142,10 +142,7 @@ def build_kick_behavior(curriculum, layer, cfg: KickBehaviorConfig, fitness, nam
         raise ValueError(f"blocks {cfg.block!r}+{cfg.pos_block!r} have "
                          f"{(sl.stop - sl.start) + (psl.stop - psl.start)} parameters, skill "
                          f"{cfg.skill!r} {sk.n_params}")
-    asl = reg.block_slice(cfg.params_block)
-    if asl.stop - asl.start != len(walking.APPROACH_PARAMS):
-        raise ValueError(f"params_block {cfg.params_block!r} has {asl.stop - asl.start} "
-                         f"parameters, the approach {len(walking.APPROACH_PARAMS)}")
+    asl = walking.approach_slice(reg, cfg.params_block)
     settle = parts.settle
     n = layer.budget.scenarios
     n_cycles = settle + round(cfg.seconds / CYCLE)

@@ -228,6 +228,15 @@ APPROACH_MAX_SPEED = (0.8, 0.3)  # m/s, x and y (fixed in the release)
 APPROACH_DIST = 1.0  # m: within this of the ball the approach controller takes over
 
 
+def approach_slice(registry, block: str) -> slice:
+    """The registry slice of the approach controller's block (``APPROACH_PARAMS``), checked."""
+    sl = registry.block_slice(block)
+    if sl.stop - sl.start != len(APPROACH_PARAMS):
+        raise ValueError(f"params_block {block!r} has {sl.stop - sl.start} parameters, the "
+                         f"approach {len(APPROACH_PARAMS)}")
+    return sl
+
+
 def kick_position(ball, goal, offset):
     """World xy of the kick position: ``offset`` (x back, y left, m) in the frame whose x
     axis points from the ball to the goal, and that frame's heading."""
@@ -406,14 +415,7 @@ class WalkParts:
                                    record=record, n_substeps=self.n_sub)
             return score(rec)
 
-        def evaluate(theta, key, run=True):
-            f, met = jax.vmap(one, in_axes=(None, 0, None))(
-                theta, common.scenario_keys(key, n_scenarios), jnp.asarray(run, bool))
-            out = {k: jnp.mean(v) for k, v in met.items()}
-            out["fitness_min"], out["fitness_max"] = jnp.min(f), jnp.max(f)
-            return jnp.mean(f), out
-
-        return evaluate
+        return common.mean_over_scenarios(one, n_scenarios)
 
     def start_pose(self, key, centre=(0.0, 0.0)):
         """(x, y, heading) of a start: ``centre`` +- ``xy_noise``, heading +- the noise."""
