@@ -203,8 +203,8 @@ class _Study:
     def init(self, theta):
         """Every arm's seeds' initial states, ``((arm 0 seed 0, ...), ...)``, each
         initialised exactly as the runner initialises a single run of that seed. Kept as
-        separate pytrees, not stacked: slices of a stacked array were laid out differently by
-        XLA and CMA-ES's update rounded differently from a run of its own."""
+        separate pytrees, not stacked: with one stacked pytree, whose slices the runs read,
+        they drifted from runs alone in the last bits by the second generation (measured)."""
         states = []
         for arm in self.arms:
             one = [arm.opt.init(_key(arm.curriculum, self.layer, s)) for s in self.seeds]
@@ -245,7 +245,7 @@ class _Study:
 
     def step_fn(self, states):
         """The compiled all-runs generation (compiled once; ``compile_time`` records it),
-        called once per generation as ``LayerOptimizer`` does (``epoch_fn`` says why)."""
+        called once per generation as ``LayerOptimizer.epoch_fn`` does."""
         if self._step is None:
             t0 = time.perf_counter()
             self._step = jax.jit(self.generation).lower(states).compile()
