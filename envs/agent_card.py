@@ -171,9 +171,11 @@ def agent_card(param_files=(), body_type: int = 0, quick: bool = False,
 
 def card_markdown(card: dict, title: str = "Agent card") -> str:
     """The card as markdown tables, one per behaviour."""
-    lines = [f"# {title}\n", f"Parameters: {', '.join(card['params']) or 'hand-written defaults'}"
-             f"; body type {card['body_type']}; MuJoCo C"
-             f"{' (quick)' if card['quick'] else ''}; {card['wall_seconds']} s.\n"]
+    source = ", ".join(card["params"]) or "hand-written defaults"
+    quick = " (quick)" if card["quick"] else ""
+    header = (f"Parameters: {source}; body type {card['body_type']}; MuJoCo C{quick}; "
+              f"{card['wall_seconds']} s.\n")
+    lines = [f"# {title}\n", header]
     cmds = list(next(iter(card["walk"].values())))
     lines += ["## Walk (10 s from a stop, largest command; m/s, turn rad/s)\n",
               "| set | " + " | ".join(cmds) + " |", "|---|" + "---:|" * len(cmds)]

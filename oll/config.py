@@ -50,16 +50,16 @@ def _read_yaml(path):
 
 
 def config_schema(config_dir: str, extra: Mapping | None = None,
-                  name: str = "config.yaml") -> dict:
+                  primary: str = "config.yaml") -> dict:
     """Known keys of the configs under ``config_dir``: ``{key: sub-schema or None}``.
 
     ``config.yaml``'s keys, with its non-empty mappings (``budget``, ``distributed``) checked
     one level down and its empty ones (``task_options: {}``) free; each group of its
     ``defaults`` adds the union of its options' top-level keys under the group's name (an
     option packaged ``_global_``, like the presets, adds its keys at the top). ``extra``
-    merges further keys in (those a library accepts that no file spells out). ``name`` is the
-    primary config (``study.yaml`` for ``scripts/study.py``)."""
-    _, top = _read_yaml(os.path.join(config_dir, name))
+    merges further keys in (those a library accepts that no file spells out). ``primary`` is
+    the primary config file (``study.yaml`` for ``scripts/study.py``)."""
+    _, top = _read_yaml(os.path.join(config_dir, primary))
     top = dict(top)
     defaults = top.pop("defaults", None) or []
     schema = {k: _shape(v) for k, v in top.items()}
@@ -99,7 +99,7 @@ def train_schema(config_dir: str, name: str = "config.yaml") -> dict:
     from oll.optimize import _OPTIMIZER_KEYS
 
     options = {k: None for k in _OPTIMIZER_KEYS - {"devices", "checkpoint_every"}}
-    return config_schema(config_dir, extra={"optimizer": options}, name=name)
+    return config_schema(config_dir, extra={"optimizer": options}, primary=name)
 
 
 def unknown_keys(cfg: Mapping, schema: Mapping, prefix: str = "") -> list[str]:

@@ -394,8 +394,9 @@ def mean_se(values) -> dict:
 
 def study_table(results: Mapping) -> str:
     """A markdown table of the variants' final fitness (mean +- s.e. over seeds)."""
-    lines = [f"# Study: {results['layer']}, {len(results['seeds'])} seeds, "
-             f"{results['generations']} generations\n",
+    title = (f"# Study: {results['layer']}, {len(results['seeds'])} seeds, "
+             f"{results['generations']} generations\n")
+    lines = [title,
              "| variant | open | best so far (mean +- s.e.) | held-out fitness of the mean |",
              "|---|---:|---:|---:|"]
     order = sorted(results["variants"].items(), key=lambda kv: -kv[1]["heldout_mean"]["mean"])

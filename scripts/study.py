@@ -63,7 +63,8 @@ def study(cfg: DictConfig):
             StudyError) as e:
         raise SystemExit(f"error: {e}") from e
     print(f"study directory: {cfg.run_dir}")
-    print(open(os.path.join(cfg.run_dir, "study.md")).read())
+    with open(os.path.join(cfg.run_dir, "study.md")) as f:
+        print(f.read())
     return result
 
 

@@ -42,12 +42,11 @@ def replay(task, m, theta, key, frames=None, renderer=None, camera=None, every=2
     """One scenario in MuJoCo C with the task's agent; its fitness and metrics."""
     import jax
     import jax.numpy as jnp
+    import mujoco
     import numpy as np
 
     from envs import field
     from envs.nao.sim import CSim
-
-    import mujoco
 
     info = task.info
     sim = CSim(m)
