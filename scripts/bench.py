@@ -27,7 +27,6 @@ os.environ.setdefault("XLA_FLAGS", "")
 if "xla_cpu_enable_concurrency_optimized_scheduler" not in os.environ["XLA_FLAGS"]:
     os.environ["XLA_FLAGS"] += " --xla_cpu_enable_concurrency_optimized_scheduler=false"
 
-sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
 
 # name -> (build options, with_ball, description)
 VARIANTS = {

@@ -21,7 +21,6 @@ import sys
 import time
 
 T_PROCESS = time.perf_counter()
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 
 
 def main(argv=None):

@@ -20,7 +20,6 @@ import os
 import sys
 import time
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 _flags = os.environ.get("XLA_FLAGS", "")
 if "xla_cpu_enable_concurrency_optimized_scheduler" not in _flags:
     os.environ["XLA_FLAGS"] = (_flags + " --xla_cpu_enable_concurrency_optimized_scheduler=false"

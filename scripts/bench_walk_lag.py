@@ -16,10 +16,8 @@ import argparse
 import contextlib
 import io
 import json
-import os
 import sys
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 
 
 def run(body_type: int, which: str, seconds: float, gain: float) -> dict:

@@ -13,10 +13,8 @@ walking-agent tasks: dribble, approach, kick and getup behaviours) by `envs.task
 behaviour does not have, ends the run with a one-line error and exit status 2.
 """
 import importlib
-import os
 import sys
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 
 
 def param_files(rest) -> list:

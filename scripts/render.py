@@ -16,14 +16,12 @@ import argparse
 import contextlib
 import io
 import os
-import sys
 
 os.environ.setdefault("MUJOCO_GL", "osmesa")
 os.environ.setdefault("PYOPENGL_PLATFORM", os.environ["MUJOCO_GL"])
 if "xla_cpu_enable_concurrency_optimized_scheduler" not in os.environ.get("XLA_FLAGS", ""):
     os.environ["XLA_FLAGS"] = (os.environ.get("XLA_FLAGS", "")
                                + " --xla_cpu_enable_concurrency_optimized_scheduler=false")
-sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
 
 import mujoco
 import numpy as np
