@@ -92,8 +92,8 @@ def run_study(curricula: Mapping[str, Curriculum], layer: str, seeds: Sequence[i
     study on a GPU), or each run's population in its own call within the same program. Both
     give the same searches up to float32 rounding; only the second is bit-identical to
     training each run alone everywhere: on CPU, MJX's batched physics rounds its last bits
-    differently at another batch size (measured: 4e-7 relative on a kick fitness, batch 8 vs
-    4), while the analytic benchmark is bit-identical either way.
+    differently at another batch size (measured on a kick fitness: 0.10171562 at batch 4,
+    0.10171604 at batch 8), while the analytic benchmark is bit-identical either way.
     """
     if not curricula:
         raise StudyError("a study needs at least one variant")
@@ -212,9 +212,9 @@ class _Study:
         return tuple(states)
 
     def generation(self, states, _=None):
-        # ask and tell run by run, neither vmapped nor lax.map-ped: either way XLA rounds
-        # CMA-ES's matrix algebra differently from a run of its own, and the runs would no
-        # longer match training them alone. The rollouts, where the time goes, are batched.
+        # ask and tell run by run, not vmapped: vmapped, XLA rounds CMA-ES's matrix algebra
+        # differently from a run of its own (measured), and the runs would no longer match
+        # training them alone. The rollouts, where the time goes, are batched.
         props = [tuple(arm.opt.propose(s) for s in st) for arm, st in zip(self.arms, states)]
         outs = [None] * len(self.arms)
         if not self.merge:  # each run's population on its own, as a run alone evaluates it
