@@ -26,7 +26,7 @@ if "xla_cpu_enable_concurrency_optimized_scheduler" not in os.environ["XLA_FLAGS
     os.environ["XLA_FLAGS"] += " --xla_cpu_enable_concurrency_optimized_scheduler=false"
 
 import numpy as np
-from envs.cli_output import print_result
+from envs.cli_output import headless_gl, print_result
 
 
 def _yaw(quat):
@@ -247,10 +247,8 @@ def main(argv=None) -> int:
     ap.add_argument("--video", default=None, help="write a clip (.mp4 or .gif)")
     ap.add_argument("--fps", type=int, default=25)
     args = ap.parse_args(argv)
-    if args.video and "mujoco" not in sys.modules:  # headless rendering on a CPU machine
-        os.environ.setdefault("MUJOCO_GL", "osmesa")
-        if os.environ["MUJOCO_GL"] == "osmesa":
-            os.environ.setdefault("PYOPENGL_PLATFORM", "osmesa")
+    if args.video:
+        headless_gl()  # before mujoco is imported below
 
     with contextlib.redirect_stdout(io.StringIO()):  # mujoco/jax import chatter
         from envs import walk  # noqa: F401

@@ -43,6 +43,10 @@ def main(argv=None):
         print(__doc__)
         return 0
     what, rest = argv[0], argv[1:]
+    if any(a == "--video" or a.startswith("--video=") for a in rest):
+        from envs.cli_output import headless_gl
+
+        headless_gl()  # before any behaviour module imports mujoco
     from envs.skills.language import SkillSyntaxError
     from oll.params import ParamError
 

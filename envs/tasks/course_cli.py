@@ -23,7 +23,6 @@ from __future__ import annotations
 import argparse
 import contextlib
 import io
-import os
 import sys
 import time
 
@@ -145,10 +144,6 @@ def main(argv=None) -> int:
     ap.add_argument("--video", default=None, help="write a clip of every leg (.mp4 or .gif)")
     ap.add_argument("--json", action="store_true")
     a = ap.parse_args(argv)
-    if a.video and "mujoco" not in sys.modules:
-        os.environ.setdefault("MUJOCO_GL", "osmesa")
-        if os.environ["MUJOCO_GL"] == "osmesa":
-            os.environ.setdefault("PYOPENGL_PLATFORM", "osmesa")
     from envs.tasks.course import CourseError
 
     try:
