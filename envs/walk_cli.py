@@ -179,6 +179,18 @@ def tracking_camera(distance=1.2, azimuth=135.0, elevation=-20.0):
     return fn
 
 
+def start_clip(m, fps: int, distance: float = 1.6):
+    """(renderer, tracking camera, frame list, cycles per frame) of a replay's clip."""
+    return make_renderer(m), tracking_camera(distance), [], max(1, int(round(1.0 / (fps * 0.02))))
+
+
+def finish_clip(path, frames, every: int, renderer) -> str:
+    """Write a replay's clip (one frame every ``every`` 20 ms cycles); returns ``path``."""
+    write_video(path, frames, fps=round(1.0 / (every * 0.02)))
+    renderer.close()
+    return path
+
+
 def write_video(path, frames, fps):
     import imageio.v2 as imageio
 

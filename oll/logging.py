@@ -74,12 +74,7 @@ def plot_learning_curve(rows: list, path: str, title: str = ""):
         ax.plot(gens, [r[k] for r in rows], label=k.replace("_", " "))
     ax.set_xlabel("generation")
     ax.set_ylabel("fitness")
-    ax.set_title(title, fontsize=9)
-    ax.legend(fontsize=7)
-    fig.tight_layout()
-    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _finish(fig, ax, title, path)
 
 
 def study_curves(history: dict, metric: str = "best_so_far") -> dict:
@@ -123,6 +118,13 @@ def plot_study(history: dict, path: str, title: str = "", metric: str = "best_so
                     ecolor=line.get_color(), capsize=2, lw=0.8)
     ax.set_xlabel("generation")
     ax.set_ylabel(metric.replace("_", " "))
+    _finish(fig, ax, title, path)
+
+
+def _finish(fig, ax, title, path):
+    """Title, legend and layout of a curve plot, saved to ``path`` (folders made)."""
+    import matplotlib.pyplot as plt
+
     ax.set_title(title, fontsize=9)
     ax.legend(fontsize=7)
     fig.tight_layout()

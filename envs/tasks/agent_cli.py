@@ -132,10 +132,9 @@ def evaluate_agent_task(layer: str, param_files=(), body_type: int = 0, scenario
     frames = renderer = camera = None
     every = 1
     if video:
-        from envs.walk_cli import make_renderer, tracking_camera
+        from envs.walk_cli import start_clip
 
-        renderer, camera, frames = make_renderer(m), tracking_camera(1.6), []
-        every = max(1, int(round(1.0 / (fps * 0.02))))
+        renderer, camera, frames, every = start_clip(m, fps)
     runs, t0 = [], time.perf_counter()
     for i in range(scenarios):
         met = replay(task, m, theta, jax.random.fold_in(jax.random.PRNGKey(seed), i), frames,
@@ -147,11 +146,9 @@ def evaluate_agent_task(layer: str, param_files=(), body_type: int = 0, scenario
                     for k in runs[0] if k != "scenario"},
            "wall_seconds": round(time.perf_counter() - t0, 2)}
     if video:
-        from envs.walk_cli import write_video
+        from envs.walk_cli import finish_clip
 
-        write_video(video, frames, fps=round(1.0 / (every * 0.02)))
-        renderer.close()
-        out["video"] = video
+        out["video"] = finish_clip(video, frames, every, renderer)
     return out
 
 

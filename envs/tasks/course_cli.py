@@ -104,10 +104,9 @@ def evaluate_course(course: str, layer: str = "Walk_GoToTarget", param_files=(),
     frames = renderer = camera = None
     every = 1
     if video:
-        from envs.walk_cli import make_renderer, tracking_camera
+        from envs.walk_cli import start_clip
 
-        renderer, camera, frames = make_renderer(m), tracking_camera(1.6), []
-        every = max(1, int(round(1.0 / (fps * 0.02))))
+        renderer, camera, frames, every = start_clip(m, fps)
     legs, t0 = [], time.perf_counter()
     for i, leg in enumerate(c.legs):
         if seed is None:
@@ -123,11 +122,9 @@ def evaluate_course(course: str, layer: str = "Walk_GoToTarget", param_files=(),
     out["mean_speed"] = round(float(np.mean([l["mean_speed"] for l in legs])), 4)
     out["wall_seconds"] = round(time.perf_counter() - t0, 2)
     if video:
-        from envs.walk_cli import write_video
+        from envs.walk_cli import finish_clip
 
-        write_video(video, frames, fps=round(1.0 / (every * 0.02)))
-        renderer.close()
-        out["video"] = video
+        out["video"] = finish_clip(video, frames, every, renderer)
     return out
 
 
