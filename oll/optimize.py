@@ -27,6 +27,7 @@ covariance) and ``outside_bounds`` (fraction of candidates with a coordinate out
 from __future__ import annotations
 
 import dataclasses
+import inspect
 import numbers
 import time
 from collections.abc import Callable, Mapping
@@ -41,7 +42,7 @@ from oll.params import Registry
 
 EvaluateFn = Callable[[jax.Array, jax.Array], tuple]  # (theta, key) -> (fitness, metrics)
 
-_OPTIMIZER_KEYS = {"strategy", "std_init", "std_min", "std_max", "bound_penalty",
+_OPTIMIZER_KEYS = {"strategy", "std_init", "std_min", "std_max", "bound_penalty", "params",
                    "checkpoint_every", "devices"}
 
 
@@ -111,13 +112,36 @@ class Problem:
 
 
 def make_strategy(name: str, population: int, dim: int, std_init: float = 1.0,
-                  **params):
-    """An evosax strategy by name (e.g. ``CMA_ES``, ``Sep_CMA_ES``, ``SNES``) and its params."""
+                  box: tuple[np.ndarray, np.ndarray] | None = None, **params):
+    """A learner by name and its params: an evosax strategy (``CMA_ES``, ``Sep_CMA_ES``,
+    ``SNES``, ``SimpleGA``, ``RandomSearch``, ...) or one of ``oll.learners.LEARNERS``
+    (``NelderMead``, ``PolicyGradient``).
+
+    ``box`` (lower, upper per coordinate, optimiser units) is what some learners need
+    besides ``std_init``: ``RandomSearch`` samples uniformly inside it and the learners of
+    ``oll.learners`` size their moves by its widths (``ranges``); an unbounded coordinate
+    counts as ``4 * std_init`` wide there. Genetic algorithms mutate with ``std_init``.
+    ``params`` override the strategy's own parameters (unknown ones are refused)."""
+    import optax
     from evosax.algorithms import algorithms
 
-    if name not in algorithms:
-        raise OptimizerError(f"unknown evosax strategy {name!r}; known: {sorted(algorithms)}")
-    strategy = algorithms[name](population_size=population, solution=jnp.zeros(dim))
+    from oll.learners import LEARNERS
+
+    known = {**algorithms, **LEARNERS}
+    if name not in known:
+        raise OptimizerError(f"unknown strategy {name!r}; known: {sorted(known)}")
+    lo, hi = (np.full(dim, -np.inf), np.full(dim, np.inf)) if box is None else box
+    width = np.asarray(hi, np.float64) - np.asarray(lo, np.float64)
+    ranges = jnp.asarray(np.where(np.isfinite(width), width, 4.0 * std_init), jnp.float32)
+    kwargs = {}
+    if "std_schedule" in inspect.signature(known[name].__init__).parameters:
+        kwargs["std_schedule"] = optax.constant_schedule(float(std_init))
+    if name == "RandomSearch":
+        kwargs["sampling_fn"] = _uniform_sampler(lo, hi, std_init)
+    try:
+        strategy = known[name](population_size=population, solution=jnp.zeros(dim), **kwargs)
+    except ValueError as e:
+        raise OptimizerError(f"strategy {name}: {e}") from None
     es_params = strategy.default_params
     fields = {f.name for f in dataclasses.fields(es_params)}
     updates = {"std_init": std_init, **params}
@@ -126,10 +150,27 @@ def make_strategy(name: str, population: int, dim: int, std_init: float = 1.0,
             if k == "std_init":  # population-based strategies have no std_init
                 updates.pop(k)
                 continue
-            raise OptimizerError(f"strategy {name} has no parameter {k!r}; has {sorted(fields)}")
+            raise OptimizerError(f"strategy {name} has no parameter {k!r}; has "
+                                 f"{sorted(fields - {'ranges'})}")
+    if "ranges" in fields:
+        updates["ranges"] = ranges
     es_params = es_params.replace(**{k: jnp.asarray(v, dtype=jnp.float32) if k == "std_init"
                                      else v for k, v in updates.items()})
     return strategy, es_params
+
+
+def _uniform_sampler(lo, hi, std_init: float):
+    """Uniform samples in the box; a normal with ``std_init`` along unbounded coordinates."""
+    lo, hi = (jnp.asarray(b, jnp.float32) for b in (lo, hi))
+    bounded = jnp.isfinite(lo) & jnp.isfinite(hi)
+
+    def sample(key):
+        k_u, k_n = jax.random.split(key)
+        u = jax.random.uniform(k_u, lo.shape)
+        return jnp.where(bounded, jnp.where(bounded, lo, 0.0) + u * jnp.where(
+            bounded, hi - lo, 0.0), std_init * jax.random.normal(k_n, lo.shape))
+
+    return sample
 
 
 def population_sharding(devices="all"):
@@ -160,8 +201,9 @@ def search_spread(es_state) -> jax.Array:
     unit or two), so this is ``std * sqrt(diag C)`` where there is a ``C``, else ``std``."""
     std = jnp.asarray(getattr(es_state, "std", jnp.nan), jnp.float32)
     cov = getattr(es_state, "C", None)
-    if cov is not None:
-        return jnp.mean(std * jnp.sqrt(jnp.maximum(jnp.diagonal(cov), 0.0)))
+    if cov is not None:  # full (CMA-ES) or diagonal (separable CMA-ES: a vector)
+        diag = cov if jnp.ndim(cov) == 1 else jnp.diagonal(cov)
+        return jnp.mean(std * jnp.sqrt(jnp.maximum(diag, 0.0)))
     return jnp.mean(std)
 
 
@@ -212,9 +254,15 @@ class LayerOptimizer:
         self.population = int(population)
         name = cfg.get("strategy", "CMA_ES")
         extra = {k: cfg[k] for k in ("std_min", "std_max") if k in cfg}
+        params = cfg.get("params") or {}
+        if not isinstance(params, Mapping):
+            raise OptimizerError(f"optimizer.params must be a mapping of strategy parameters, "
+                                 f"got {params!r}")
         self.strategy, self.es_params = make_strategy(
-            name, self.population, problem.dim, float(std_init), **extra)
+            name, self.population, problem.dim, float(std_init), box=problem.box(),
+            **extra, **params)
         self.strategy_name = name
+        self.std_init = float(std_init)
         self.bound_penalty = float(bound_penalty)
         self._evaluate = evaluate
         self._sharding = sharding if sharding is not None else population_sharding(
@@ -231,7 +279,9 @@ class LayerOptimizer:
         if _is_distribution_based(self.strategy):
             es_state = self.strategy.init(k_init, jnp.zeros(k), self.es_params)
         else:
-            pop = jax.random.normal(k_pop, (self.population, k))
+            # The layer's initial values and candidates around them, std_init apart.
+            pop = self.std_init * jax.random.normal(k_pop, (self.population, k))
+            pop = pop.at[0].set(0.0)
             es_state = self.strategy.init(k_init, pop, jnp.full(self.population, jnp.inf),
                                           self.es_params)
         return OptState(

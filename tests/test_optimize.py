@@ -82,7 +82,7 @@ def test_other_evosax_strategy_by_config():
 
 
 def test_bad_optimizer_config():
-    with pytest.raises(OptimizerError, match="unknown evosax strategy"):
+    with pytest.raises(OptimizerError, match="unknown strategy"):
         LayerOptimizer(problem(), sphere(jnp.zeros(4)), 8, {"strategy": "Nelder_Mead"})
     with pytest.raises(OptimizerError, match="unknown optimizer option"):
         LayerOptimizer(problem(), sphere(jnp.zeros(4)), 8, {"sigma": 1.0})
