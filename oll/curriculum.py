@@ -123,8 +123,8 @@ class Curriculum:
 
         ``blocks`` may replace spec blocks by real ones (same sizes). ``variant`` picks an
         entry of ``variants:``, a mapping ``{layer: {field: value}}`` that changes layers'
-        masks or edges (open, reopen, uses, seeds, after) -- e.g. the same joint layer as
-        SLL, CLL or PCLL for an equal-budget comparison.
+        masks or edges (open, reopen, uses, seeds, after, seam, seam_options) -- e.g. the
+        same joint layer as SLL, CLL or PCLL for an equal-budget comparison.
         """
         _check_shape(d)
         d = dict(d)
@@ -138,7 +138,8 @@ class Curriculum:
             for lname, fields in changes.items():
                 if lname not in names:
                     raise CurriculumError(f"variant {variant!r}: unknown layer {lname!r}")
-                bad = set(fields) - {"open", "reopen", "uses", "seeds", "after"}
+                bad = set(fields) - {"open", "reopen", "uses", "seeds", "after", "seam",
+                                     "seam_options"}
                 if bad:
                     raise CurriculumError(f"variant {variant!r}: cannot change {sorted(bad)}")
             d["layers"] = [dict(x, **dict(changes.get(x.get("name")) or {})) for x in d["layers"]]
@@ -199,6 +200,9 @@ class Curriculum:
         }
         options = {n: {"task_options": dict(l.task_options), "optimizer": dict(l.optimizer)}
                    for n, l in self.layers.items() if l.task_options or l.optimizer}
+        for n, l in self.layers.items():
+            if l.seam is not None:
+                options.setdefault(n, {}).update(seam=l.seam, seam_options=dict(l.seam_options))
         if options:
             spec["options"] = options
         payload = json.dumps(spec, sort_keys=True, default=str)

@@ -48,7 +48,9 @@ class Budget:
 
 _LAYER_FIELDS = {"name", "id", "task", "open", "reopen", "seeds", "uses", "after",
                  "generations", "population", "scenarios", "optimizer", "description",
-                 "task_options"}
+                 "task_options", "seam", "seam_options"}
+# What ``seam_options`` may set (``oll.seams.select_seam``'s keywords).
+SEAM_OPTIONS = {"sizes", "generations", "seeds", "delta", "repeats", "tolerance"}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -67,6 +69,10 @@ class Layer:
     id: str = ""
     description: str = ""
     task_options: Mapping[str, Any] = dataclasses.field(default_factory=dict)
+    # ``"auto"``: the runner chooses which of ``reopen`` (or, if empty, of the used layers'
+    # parameters) to reopen, by measured sensitivity and a race (``oll.seams``).
+    seam: str | None = None
+    seam_options: Mapping[str, Any] = dataclasses.field(default_factory=dict)
 
     @property
     def selection(self) -> tuple:
@@ -88,6 +94,18 @@ class Layer:
         for req in ("name", "task"):
             if not d.get(req):
                 raise CurriculumError(f"{where}: missing required field {req!r}")
+        seam = d.get("seam")
+        if seam not in (None, "auto"):
+            raise CurriculumError(f"{where}: seam must be 'auto' (or absent), got {seam!r}")
+        seam_options = d.get("seam_options") or {}
+        if not isinstance(seam_options, Mapping) or set(seam_options) - SEAM_OPTIONS:
+            raise CurriculumError(f"{where}: seam_options must be a mapping of "
+                                  f"{sorted(SEAM_OPTIONS)}, got {seam_options!r}")
+        if seam_options and seam is None:
+            raise CurriculumError(f"{where}: seam_options without seam: auto")
+        if seam == "auto" and not d.get("reopen") and not d.get("uses"):
+            raise CurriculumError(f"{where}: seam: auto needs 'reopen' (the parameters it may "
+                                  "reopen) or 'uses' (whose parameters it may reopen)")
         if not d.get("open") and not d.get("reopen"):
             raise CurriculumError(f"{where}: opens no parameters (give 'open' and/or 'reopen')")
         defaults = dict(defaults or {})
@@ -131,6 +149,7 @@ class Layer:
             optimizer=dict(d.get("optimizer") or {}), id=str(d.get("id", "")),
             description=str(d.get("description", "")),
             task_options=dict(d.get("task_options") or {}),
+            seam=seam, seam_options=dict(seam_options),
         )
 
 
