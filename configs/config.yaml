@@ -21,6 +21,9 @@ init_params: []          # parameter files applied in order onto the defaults be
 progress: true
 tensorboard: true
 task_options: {}         # passed to every layer's task (e.g. {body_type: 2}); layers' own win
+task_packages: [oll.synthetic, envs.tasks]   # imported to find the layers' tasks
+agent_card: quick        # a finished whole curriculum's card (quick|full|none), if its
+                         # tasks' package has one (envs: the Nao's, MuJoCo C)
 devices: 1               # evaluate the population on 1, N or "all" devices (one host or many)
 distributed:             # multi-host: jax.distributed.initialize before anything else
   enabled: false
@@ -39,7 +42,7 @@ hydra:
     chdir: false
     config:
       override_dirname:
-        exclude_keys: [progress, tensorboard, checkpoint_every, resume, run_dir]
+        exclude_keys: [progress, tensorboard, checkpoint_every, resume, run_dir, agent_card]
   run:
     dir: runs/${oc.select:curriculum.name,unnamed}/${hydra.job.override_dirname}
   sweep:

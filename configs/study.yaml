@@ -23,6 +23,7 @@ heldout_seed: 1          # scenarios on which each run's final search mean is ev
 checkpoint_every: 10
 progress: true
 task_options: {}
+task_packages: [oll.synthetic, envs.tasks]   # imported to find the layers' tasks
 devices: 1
 budget:                  # override every layer's budget (null keeps the curriculum's)
   generations: null

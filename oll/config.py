@@ -193,6 +193,9 @@ VALUE_CHECKS = {
                "null (all) or a non-empty list of layer names"),
     "init_params": (_names, "a list of parameter file paths"),
     "task_options": (lambda v: isinstance(v, Mapping), "a mapping of task options"),
+    "task_packages": (lambda v: _names(v) and len(v) > 0 and all(v),
+                      "a non-empty list of module names (packages that register tasks)"),
+    "agent_card": (lambda v: v in ("none", "quick", "full"), "'none', 'quick' or 'full'"),
 }
 
 
@@ -220,6 +223,14 @@ def check_values(cfg: Mapping, checks: Mapping | None = None):
         v = _get(cfg, key)
         if v is not _MISSING and not ok(v):
             raise ConfigError(f"{key} must be {allowed}, got {v!r}")
+    packages = _get(cfg, "task_packages")
+    if packages is not _MISSING:
+        from oll.tasks import missing_packages
+
+        missing = missing_packages(packages)
+        if missing:
+            raise ConfigError(f"task_packages: no importable module {missing[0]!r} "
+                              f"(task_packages is {list(packages)})")
     strategy = _get(cfg, "optimizer.strategy")
     if isinstance(strategy, str):
         from evosax.algorithms import algorithms

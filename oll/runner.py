@@ -1,20 +1,30 @@
 """Run a curriculum (or some of its layers) in dependency order, resumably.
 
-For each layer: build ``theta_base`` from the store (values learned so far, defaults
-elsewhere), apply its seeds, search its open coordinates with ``LayerOptimizer``, write the
-best open values back to the store and to a readable parameter file. Every
-``checkpoint_every`` generations the run is checkpointed; a run started again in the same
-directory continues from the last checkpoint and ends bit-identical (on one backend) to a run
-that was never interrupted.
+Two levels, as brax's ``train()`` is one jitted epoch in a host loop with a ``progress_fn``:
+
+- ``train_layer`` learns ONE layer on top of a store ``theta`` (values learned so far,
+  defaults elsewhere): its seeds applied, its open coordinates searched with
+  ``LayerOptimizer`` one jitted epoch (``checkpoint_every`` generations) at a time, from a
+  given optimiser state when resuming. After every epoch it hands the rows to
+  ``progress_fn(layer, rows)`` and a ``LayerResult`` snapshot to ``checkpoint``; it returns
+  the last snapshot: the store with the layer's values written in once it finished.
+- ``run_curriculum`` is the loop over the schedule: it locks and identity-checks the run
+  folder, restores the latest checkpoint, calls ``train_layer`` for each layer not yet
+  completed with a checkpoint callback that exports a finished layer's parameter files and
+  saves the run (store, optimiser state, completed layers, metrics) to orbax.
+
+A run started again in the same directory continues from the last checkpoint and ends
+bit-identical (on one backend) to a run that was never interrupted.
 """
 from __future__ import annotations
 
 import dataclasses
+import functools
 import hashlib
 import json
 import os
 import time
-from typing import Callable, Sequence
+from collections.abc import Callable, Sequence
 
 import jax
 import numpy as np
@@ -23,7 +33,7 @@ from oll import tasks as task_registry
 from oll.checkpoint import Checkpointer, CheckpointError
 from oll.curriculum import Curriculum, CurriculumError
 from oll.logging import MetricsLogger, plot_learning_curve
-from oll.optimize import LayerOptimizer, OptimizerError, Problem
+from oll.optimize import LayerOptimizer, OptimizerError, OptState, Problem
 from oll.rundir import RunFolder
 
 
@@ -34,6 +44,31 @@ class RunResult:
     results: dict  # layer -> summary
     history: dict  # layer -> per-generation rows
     run_dir: str
+    cards: list = dataclasses.field(default_factory=list)  # files of oll.tasks.write_cards
+
+
+@dataclasses.dataclass(frozen=True)
+class LayerResult:
+    """Where one layer's training stands (after an epoch, or at the end of ``train_layer``).
+
+    ``theta`` is the store: the input store until the layer finishes, then with the
+    selected values (``summary["selected"]``) of its open coordinates written in.
+    ``summary`` and ``candidates`` (``{"best", "mean"}`` values of the open coordinates)
+    are None until it finishes. ``rows`` holds every generation's metrics so far (resumed
+    ones included), ``state`` the optimiser state, ``search`` its ``search_digest``."""
+
+    name: str
+    theta: np.ndarray
+    rows: tuple
+    state: OptState
+    search: str
+    finished: bool
+    summary: dict | None = None
+    candidates: dict | None = None
+
+    @property
+    def generation(self) -> int:
+        return int(self.state.generation)
 
 
 def apply_seeds(curriculum: Curriculum, layer_name: str, theta: np.ndarray) -> np.ndarray:
@@ -50,6 +85,65 @@ def apply_seeds(curriculum: Curriculum, layer_name: str, theta: np.ndarray) -> n
     return theta
 
 
+def train_layer(curriculum: Curriculum, name: str, theta: np.ndarray, seed: int = 0, *,
+                optimizer: dict | None = None, state: OptState | None = None,
+                rows: Sequence[dict] = (), checkpoint_every: int = 10,
+                max_generations: int | None = None, select: str = "mean",
+                evaluate: Callable | None = None,
+                checkpoint: Callable[[LayerResult], None] | None = None,
+                progress_fn: Callable[[str, list], None] | None = None) -> LayerResult:
+    """Learn layer ``name`` on top of the store ``theta``; the ``LayerResult`` at the end.
+
+    ``state`` (with ``rows``, the generations already run) resumes a search: it must be a
+    state of this layer's search on this store (``run_curriculum`` checks the checkpoint's
+    ``search_digest``). ``evaluate`` defaults to the layer's task (``oll.tasks.make``).
+    ``max_generations`` ends the call after the first epoch that reaches it (the layer not
+    finished). ``select`` is what the finished layer stores: ``"mean"`` (the search's final
+    mean) or ``"best"`` (the best candidate seen). A search whose distribution goes
+    non-finite raises ``OptimizerError`` before ``checkpoint`` sees it.
+    """
+    if select not in ("mean", "best"):
+        raise ValueError(f"select must be 'mean' or 'best', got {select!r}")
+    layer = curriculum.layers[name]
+    if evaluate is None:
+        evaluate = task_registry.make(layer.task, curriculum, layer,
+                                      **layer.task_options).evaluate
+    opt, fresh = layer_search(curriculum, name, theta, seed, optimizer, evaluate)
+    state = fresh if state is None else state
+    t0, budget = time.perf_counter(), layer.budget.generations
+    snapshot = functools.partial(_layer_result, curriculum, name, theta, opt,
+                                 search_digest(opt), select, t0)
+    result = snapshot(state, tuple(rows)[: int(state.generation)])
+    start = result.generation
+    while not result.finished and (max_generations is None
+                                   or result.generation - start < max_generations):
+        n = min(int(checkpoint_every), budget - result.generation)
+        state, new = opt.run(result.state, result.generation + n, every=n)
+        check_search_finite(name, state, opt)
+        if progress_fn is not None:
+            progress_fn(name, new)
+        result = snapshot(state, result.rows + tuple(new))
+        if checkpoint is not None:
+            checkpoint(result)
+    return result
+
+
+def _layer_result(curriculum, name, theta, opt, search, select, t0, state,
+                  rows) -> LayerResult:
+    """The snapshot of layer ``name`` at ``state`` on store ``theta``: with its stored
+    values and summary once the budget is spent."""
+    if int(state.generation) < curriculum.layers[name].budget.generations:
+        return LayerResult(name, theta, rows, state, search, finished=False)
+    reg, H = curriculum.registry, curriculum.info[name].H
+    candidates = {"best": _in_bounds(reg, H, state.best_values),
+                  "mean": _in_bounds(reg, H, opt.mean_values(state))}
+    store = theta.copy()
+    store[H] = candidates[select]
+    summary = dict(_summary(name, state, list(rows), opt), selected=select,
+                   layer_wall_time=time.perf_counter() - t0)
+    return LayerResult(name, store, rows, state, search, True, summary, candidates)
+
+
 def run_curriculum(curriculum: Curriculum, run_dir: str, seed: int = 0,
                    checkpoint_every: int = 10, layers: Sequence[str] | None = None,
                    init_theta: np.ndarray | None = None, resume: bool = True,
@@ -57,7 +151,8 @@ def run_curriculum(curriculum: Curriculum, run_dir: str, seed: int = 0,
                    optimizer: dict | None = None,
                    on_layer_done: Callable[[str, dict], None] | None = None,
                    stop_after_generations: int | None = None,
-                   select: str = "mean", files: dict | None = None) -> RunResult:
+                   select: str = "mean", files: dict | None = None,
+                   agent_card: str = "none") -> RunResult:
     """Train the curriculum's layers (all, or ``layers`` and nothing else) in order.
 
     ``optimizer`` gives defaults for every layer's optimiser config (a layer's own
@@ -68,6 +163,9 @@ def run_curriculum(curriculum: Curriculum, run_dir: str, seed: int = 0,
     ``stop_after_generations`` ends the call early after that many generations in total
     (checkpointed), to test resumption. ``files`` ({relative path: text}, e.g. the resolved
     config) are written into the run folder once it is locked and its identity checked.
+    ``agent_card`` (``quick``, ``full`` or ``none``): once every layer of the whole
+    curriculum is completed, the task packages' cards of the run (``oll.tasks.write_cards``;
+    none for a curriculum without a robot) are written into the run folder.
 
     The run folder is locked for the call (a second process on it fails at once) and nothing
     in it is written before the run's identity has been checked against what it holds.
@@ -76,6 +174,9 @@ def run_curriculum(curriculum: Curriculum, run_dir: str, seed: int = 0,
         raise ValueError(f"select must be 'mean' or 'best', got {select!r}")
     if int(checkpoint_every) < 1:
         raise ValueError(f"checkpoint_every must be an integer >= 1, got {checkpoint_every!r}")
+    if agent_card not in task_registry.CARD_MODES:
+        raise ValueError(f"agent_card must be one of {task_registry.CARD_MODES}, "
+                         f"got {agent_card!r}")
     reg = curriculum.registry
     theta = np.array(reg.defaults if init_theta is None else reg.check(init_theta), np.float64)
     order, identity = _run_identity(curriculum, seed, layers, optimizer,
@@ -84,99 +185,135 @@ def run_curriculum(curriculum: Curriculum, run_dir: str, seed: int = 0,
         folder.check_identity(identity)
         ckpt = Checkpointer(os.path.join(run_dir, "checkpoints"), identity)
         try:
-            return _run_locked(curriculum, run_dir, folder, ckpt, order, identity, theta, seed,
-                               checkpoint_every, resume, progress, tensorboard, optimizer,
-                               on_layer_done, stop_after_generations, select, files or {})
+            start = _restore(ckpt, run_dir, theta, resume)
+            folder.record_identity(identity)
+            for rel, text in (files or {}).items():
+                folder.write_text(rel, text)
+            _write_json(os.path.join(run_dir, "curriculum.json"), curriculum.describe())
+            total = sum(curriculum.layers[n].budget.generations for n in order)
+            log = MetricsLogger(run_dir, start.history, total, progress=progress,
+                                tensorboard=tensorboard)
+            try:
+                end = _run_layers(curriculum, run_dir, ckpt, order, start, seed,
+                                  checkpoint_every, optimizer, select, on_layer_done,
+                                  stop_after_generations, log.log)
+            finally:
+                log.close()
+            if len(end.completed) == len(order):
+                reg.write_param_file(
+                    os.path.join(run_dir, "params", "all.txt"), end.theta,
+                    header=f"{curriculum.name}: all parameters after {len(order)} layers")
+            _write_json(os.path.join(run_dir, "results.json"), end.results)
+            cards = task_registry.write_cards(curriculum, run_dir, agent_card,
+                                              overwrite=end.ran > 0) \
+                if set(end.completed) == set(curriculum.order) else []
+            return RunResult(end.theta, list(end.completed), dict(end.results),
+                             dict(end.history), run_dir, cards)
         finally:
             ckpt.close()
 
 
-def _run_locked(curriculum, run_dir, folder, ckpt, order, identity, theta, seed,
-                checkpoint_every, resume, progress, tensorboard, optimizer, on_layer_done,
-                stop_after_generations, select, files):
-    reg = curriculum.registry
-    completed, results, history, pending = [], {}, {}, None
+@dataclasses.dataclass(frozen=True)
+class _Progress:
+    """A run between layers: the store, completed layers, their summaries and every layer's
+    rows, the checkpointed layer in progress (``pending``: name, step, search digest) and
+    the generations run by this call (``ran``)."""
+
+    theta: np.ndarray
+    completed: tuple = ()
+    results: dict = dataclasses.field(default_factory=dict)
+    history: dict = dataclasses.field(default_factory=dict)
+    pending: tuple | None = None
+    ran: int = 0
+
+
+def _restore(ckpt, run_dir, theta, resume) -> _Progress:
+    """The run's progress from its latest checkpoint (identity checked), or a fresh start."""
     step = ckpt.latest_step()
-    if step is not None:
-        if not resume:
-            raise CheckpointError(f"{run_dir} already holds checkpoints (latest {step}) and "
-                                  "resume is off; use a new run directory")
-        meta = ckpt.read_meta(step)  # refuses a checkpoint of another run
-        completed, results = list(meta["completed"]), dict(meta["results"])
-        history = {k: list(v) for k, v in meta["history"].items()}
-        pending = (meta["layer"], step, meta.get("search")) \
-            if meta["layer"] not in completed else None
-        # The store first: a layer resumed mid-way is built on the values learned before it.
-        store, _, _ = ckpt.restore(step, {"theta": theta})
-        theta = np.asarray(store["theta"], np.float64)
-    folder.record_identity(identity)
-    for rel, text in files.items():
-        folder.write_text(rel, text)
-    _write_json(os.path.join(run_dir, "curriculum.json"), curriculum.describe())
-    total = sum(curriculum.layers[n].budget.generations for n in order)
-    log = MetricsLogger(run_dir, history, total, progress=progress, tensorboard=tensorboard)
-    ran = 0
-    try:
-        for name in order:
-            if name in completed:
-                continue
-            layer = curriculum.layers[name]
-            info = curriculum.info[name]
-            task = task_registry.make(layer.task, curriculum, layer, **layer.task_options)
-            opt, state = layer_search(curriculum, name, theta, seed, optimizer, task.evaluate)
-            digest = search_digest(opt)
-            history.setdefault(name, [])
-            if pending is not None and pending[0] == name:
-                if pending[2] is not None and pending[2] != digest:
-                    raise CheckpointError(
-                        f"checkpoint {pending[1]} in {run_dir}: layer {name!r} would resume on "
-                        "another search (its frozen base, start or seeds differ from the "
-                        "checkpointed ones); the checkpoint was left untouched")
-                _, state, _ = ckpt.restore(pending[1], {"theta": theta}, state)
-                history[name] = history[name][: int(state.generation)]
-                pending = None
-            elif pending is not None:
-                raise CheckpointError(f"checkpoint is inside layer {pending[0]!r}, which this "
-                                      f"run reaches only after {name!r}")
-            t_layer = time.perf_counter()
+    if step is None:
+        return _Progress(theta)
+    if not resume:
+        raise CheckpointError(f"{run_dir} already holds checkpoints (latest {step}) and "
+                              "resume is off; use a new run directory")
+    meta = ckpt.read_meta(step)  # refuses a checkpoint of another run
+    completed = tuple(meta["completed"])
+    pending = (meta["layer"], step, meta.get("search")) \
+        if meta["layer"] not in completed else None
+    # The store first: a layer resumed mid-way is built on the values learned before it.
+    store, _, _ = ckpt.restore(step, {"theta": theta})
+    return _Progress(np.asarray(store["theta"], np.float64), completed, dict(meta["results"]),
+                     {k: list(v) for k, v in meta["history"].items()}, pending)
 
-            def on_epoch(state, rows, name=name, opt=opt, info=info, layer=layer,
-                         digest=digest, t_layer=t_layer):
-                nonlocal theta, ran
-                check_search_finite(name, state, opt)
-                history[name].extend(rows)
-                log.log(name, rows)
-                ran += len(rows)
-                done = int(state.generation) >= layer.budget.generations
-                if done:
-                    best = _in_bounds(reg, info.H, state.best_values)
-                    mean = _in_bounds(reg, info.H, opt.mean_values(state))
-                    theta = theta.copy()
-                    theta[info.H] = best if select == "best" else mean
-                    completed.append(name)
-                    results[name] = dict(_summary(name, state, history[name], opt),
-                                         selected=select,
-                                         layer_wall_time=time.perf_counter() - t_layer)
-                    _export(run_dir, curriculum, name, theta, history[name], results[name],
-                            {"best": best, "mean": mean})
-                    if on_layer_done:
-                        on_layer_done(name, results[name])
-                ckpt.save(sum(len(v) for v in history.values()), {"theta": theta}, state, {
-                    "completed": completed, "results": results, "history": history,
-                    "layer": name, "search": digest})
-                if stop_after_generations is not None and ran >= stop_after_generations:
-                    raise _Stop()
 
-            opt.run(state, layer.budget.generations, every=checkpoint_every, callback=on_epoch)
-    except _Stop:
-        pass
-    finally:
-        log.close()
-    if len(completed) == len(order):
-        reg.write_param_file(os.path.join(run_dir, "params", "all.txt"), theta,
-                             header=f"{curriculum.name}: all parameters after {len(order)} layers")
-    _write_json(os.path.join(run_dir, "results.json"), results)
-    return RunResult(theta, completed, results, history, run_dir)
+def _run_layers(curriculum, run_dir, ckpt, order, run: _Progress, seed, checkpoint_every,
+                optimizer, select, on_layer_done, stop_after, progress_fn) -> _Progress:
+    """``train_layer`` for each layer of ``order`` not yet completed, until the schedule
+    ends or ``stop_after`` generations ran; the run's progress at the end."""
+    for name in order:
+        if name in run.completed:
+            continue
+        left = None if stop_after is None else stop_after - run.ran
+        if left is not None and left <= 0:
+            break
+        state = _resume_state(curriculum, run_dir, ckpt, name, run, seed, optimizer)
+        save = _saver(curriculum, run_dir, ckpt, run, on_layer_done)
+        r = train_layer(curriculum, name, run.theta, seed, optimizer=optimizer, state=state,
+                        rows=run.history.get(name, ()), checkpoint_every=checkpoint_every,
+                        max_generations=left, select=select, checkpoint=save,
+                        progress_fn=progress_fn)
+        run = dataclasses.replace(
+            _advance(run, r), pending=None,
+            ran=run.ran + r.generation - (0 if state is None else int(state.generation)))
+        if not r.finished:
+            break
+    return run
+
+
+def _resume_state(curriculum, run_dir, ckpt, name, run: _Progress, seed, optimizer):
+    """The checkpointed optimiser state of layer ``name`` when the run stopped inside it
+    (refused if it belongs to another search, or to a layer the schedule reaches later);
+    None for a fresh start."""
+    if run.pending is None:
+        return None
+    layer, step, digest = run.pending
+    if layer != name:
+        raise CheckpointError(f"checkpoint is inside layer {layer!r}, which this "
+                              f"run reaches only after {name!r}")
+    opt, template = layer_search(curriculum, name, run.theta, seed, optimizer, None)
+    if digest is not None and digest != search_digest(opt):
+        raise CheckpointError(
+            f"checkpoint {step} in {run_dir}: layer {name!r} would resume on "
+            "another search (its frozen base, start or seeds differ from the "
+            "checkpointed ones); the checkpoint was left untouched")
+    _, state, _ = ckpt.restore(step, {"theta": run.theta}, template)
+    return state
+
+
+def _advance(run: _Progress, r: LayerResult) -> _Progress:
+    """The run's progress with layer snapshot ``r`` in it."""
+    history = {**run.history, r.name: list(r.rows)}
+    if not r.finished:
+        return dataclasses.replace(run, history=history)
+    return dataclasses.replace(run, theta=r.theta, completed=run.completed + (r.name,),
+                               results={**run.results, r.name: r.summary}, history=history)
+
+
+def _saver(curriculum, run_dir, ckpt, run: _Progress, on_layer_done):
+    """The checkpoint callback of one layer of the run: a finished layer's files exported
+    (then ``on_layer_done``), and the run saved at its cumulative generation count."""
+
+    def save(r: LayerResult):
+        now = _advance(run, r)
+        if r.finished:
+            _export(run_dir, curriculum, r.name, r.theta, list(r.rows), r.summary,
+                    r.candidates)
+            if on_layer_done:
+                on_layer_done(r.name, r.summary)
+        ckpt.save(sum(len(v) for v in now.history.values()), {"theta": r.theta}, r.state, {
+            "completed": list(now.completed), "results": now.results, "history": now.history,
+            "layer": r.name, "search": r.search})
+
+    return save
 
 
 def search_digest(opt: LayerOptimizer) -> str:
@@ -207,10 +344,6 @@ def check_search_finite(name: str, state, opt: LayerOptimizer):
             f"layer {name!r}: the search's {'/'.join(bad)} became non-finite by generation "
             f"{int(state.generation)} ({opt.strategy_name}); nothing was checkpointed after "
             "the last finite state. Lower optimizer.std_init or check the task's fitness.")
-
-
-class _Stop(Exception):
-    pass
 
 
 def _run_identity(curriculum, seed, layers, optimizer=None, init_theta=None):

@@ -2,9 +2,11 @@
 
 A task is anything with ``evaluate(theta, key) -> (fitness, metrics)`` for ONE full parameter
 vector (all scenarios of one candidate inside, averaged), pure and jittable, so the optimiser
-can ``vmap`` it over the population. Robot tasks live in ``envs.tasks`` and register
-themselves when that package is imported; ``make`` imports it the first time an unknown id
-is asked for.
+can ``vmap`` it over the population. Tasks live in *task packages* that register them when
+imported: ``TASK_PACKAGES`` by default (the analytic benchmark ``oll.synthetic`` and the
+robot's ``envs.tasks``; a default package that is not installed is skipped), or the list
+given to ``set_task_packages`` (a training config's ``task_packages``, each one required).
+``make`` imports them the first time an unknown id is asked for.
 
 Two ways to register (the registry stays robot-free):
 
@@ -18,6 +20,10 @@ Two ways to register (the registry stays robot-free):
   (``tests/test_task_null_policy.py`` checks every declared task).
 - ``register(name)`` on a plain factory ``make(curriculum, layer, **options)`` (the analytic
   benchmark); its options are checked against the factory's signature.
+
+A task package may also register a *card* (``register_card``): what a finished run's values
+do, measured its own way (``envs``: the agent card, MuJoCo C replays of every behaviour),
+written into the run folder by ``write_cards``.
 """
 from __future__ import annotations
 
@@ -32,6 +38,11 @@ _FACTORIES: dict[str, Callable] = {}
 _DECLS: dict[str, TaskDecl] = {}
 _BLOCK_PROVIDERS: list[Callable] = []
 _DEFAULTS: dict[str, Callable[[], dict]] = {}
+_CARDS: dict[str, Callable] = {}
+
+TASK_PACKAGES = ("oll.synthetic", "envs.tasks")
+CARD_MODES = ("none", "quick", "full")
+_packages: dict = {"names": TASK_PACKAGES, "required": False}
 
 
 class TaskError(LookupError):
@@ -104,6 +115,70 @@ def register_defaults(name: str):
     return deco
 
 
+def register_card(name: str):
+    """Decorator: ``fn(curriculum, run_dir, quick: bool, overwrite: bool) -> [paths]``
+    writes a card of a completed run into its folder and returns the files it wrote (``[]``
+    where the curriculum is none of its package's, or its files exist and ``overwrite`` is
+    false)."""
+
+    def deco(fn):
+        _CARDS[name] = fn
+        return fn
+
+    return deco
+
+
+def write_cards(curriculum: Any, run_dir: str, mode: str = "quick",
+                overwrite: bool = True) -> list[str]:
+    """Every registered card of a completed run (``mode``: ``quick``, ``full`` or ``none``);
+    the files written."""
+    if mode not in CARD_MODES:
+        raise ValueError(f"card mode must be one of {CARD_MODES}, got {mode!r}")
+    if mode == "none":
+        return []
+    _import_providers()
+    out = []
+    for _, fn in sorted(_CARDS.items()):
+        out += list(fn(curriculum, run_dir, mode == "quick", overwrite))
+    return out
+
+
+def missing_packages(names) -> list[str]:
+    """The names in ``names`` that are no importable module (nothing is imported)."""
+    import importlib.util
+
+    out = []
+    for name in names:
+        try:
+            found = importlib.util.find_spec(name) is not None
+        except (ImportError, ValueError):  # a missing parent package, or an empty name
+            found = False
+        if not found:
+            out.append(name)
+    return out
+
+
+def set_task_packages(names) -> None:
+    """Look tasks, block providers, defaults and cards up in the packages ``names`` (each
+    one must be importable) instead of ``TASK_PACKAGES``; ``None`` restores the default.
+    Packages imported earlier stay registered: the list says what is imported, not what is
+    forgotten."""
+    if names is None:
+        _packages.update(names=TASK_PACKAGES, required=False)
+        return
+    if isinstance(names, str) or not all(isinstance(n, str) and n for n in names):
+        raise TaskError(f"task packages must be a list of module names, got {names!r}")
+    missing = missing_packages(names)
+    if missing:
+        raise TaskError(f"task package(s) {missing} cannot be imported (no such module)")
+    _packages.update(names=tuple(names), required=True)
+
+
+def task_packages() -> tuple[str, ...]:
+    """The packages tasks are looked up in."""
+    return _packages["names"]
+
+
 def result_defaults() -> dict:
     """Every registered provider's defaults, by provider name."""
     _import_providers()
@@ -138,11 +213,11 @@ def declarations() -> dict[str, TaskDecl]:
 
 
 def _import_providers():
-    for mod in ("oll.synthetic", "envs.tasks"):
+    for mod in _packages["names"]:
         try:
             importlib.import_module(mod)
         except ModuleNotFoundError as e:
-            if e.name not in (mod, mod.split(".")[0]):
+            if _packages["required"] or e.name not in (mod, mod.split(".")[0]):
                 raise
 
 

@@ -23,7 +23,6 @@ import sys
 import time
 
 
-
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("--curriculum", default="configs/curriculum/oll2014.yaml")
@@ -39,15 +38,22 @@ def main(argv=None):
                    help="a task option over the layer's own, e.g. course=heldout (repeatable)")
     p.add_argument("--policy", choices=("skill", "stand"), default="skill",
                    help="skill: the parameter vectors' skills; stand: the null policy")
+    p.add_argument("--task-packages", default=None, metavar="PKG,PKG",
+                   help="packages that register the tasks (default: oll.tasks.TASK_PACKAGES)")
     p.add_argument("--json", action="store_true")
     a = p.parse_args(argv)
+    from oll.tasks import TaskError, set_task_packages
+
+    if a.task_packages is not None:
+        try:
+            set_task_packages([x.strip() for x in a.task_packages.split(",")])
+        except TaskError as e:
+            raise SystemExit(f"error: --task-packages: {e}") from None
     with contextlib.redirect_stdout(io.StringIO()):
         import jax
         import jax.numpy as jnp
         import numpy as np
-    from envs.tasks.build import build_layer
-
-    from envs.tasks.build import parse_option
+    from envs.tasks.build import build_layer, parse_option
 
     extra = dict(parse_option(kv, "--option") for kv in a.option)
     cur, layer, options, task = build_layer(a.curriculum, a.layer, physics=a.physics,

@@ -26,11 +26,12 @@ def study(cfg: DictConfig):
     from oll.optimize import OptimizerError
     from oll.params import ParamError
     from oll.study import StudyError, run_ancestors_then_study
-    from oll.tasks import TaskError
+    from oll.tasks import TaskError, set_task_packages
 
     plain = OmegaConf.to_container(cfg, resolve=True)
     try:
         check_config(plain, train_schema(CONFIG_DIR, "study.yaml"), STUDY_CHECKS)
+        set_task_packages(plain["task_packages"])
         spec, budget, options = plain["curriculum"], plain["budget"], plain["task_options"]
         variants = plain["variants"] or [None]
         curricula = {v or "default": build_curriculum(spec, budget, options, v)

@@ -10,7 +10,6 @@ same command again resumes from the last checkpoint.
 """
 import os
 
-
 import hydra
 from omegaconf import DictConfig, OmegaConf
 
@@ -70,9 +69,11 @@ def train(cfg: DictConfig):
     from oll.config import ConfigError, check_layers
     from oll.curriculum import CurriculumError
     from oll.params import ParamError
+    from oll.tasks import set_task_packages
 
     try:
         check(cfg)
+        set_task_packages(list(cfg.task_packages))
         cur = curriculum_from_cfg(cfg)
         check_layers(cfg.layers, list(cur.order))
         init = cur.registry.read_param_files(list(cfg.init_params)) if cfg.init_params else None
@@ -99,7 +100,7 @@ def train(cfg: DictConfig):
             cur, run_dir, seed=cfg.seed, checkpoint_every=cfg.checkpoint_every,
             layers=list(cfg.layers) if cfg.layers else None, init_theta=init,
             resume=cfg.resume, progress=cfg.progress, tensorboard=cfg.tensorboard,
-            optimizer=optimizer, select=cfg.select,
+            optimizer=optimizer, select=cfg.select, agent_card=cfg.agent_card,
             files={"config_resolved.yaml": OmegaConf.to_yaml(cfg, resolve=True)})
     except (CurriculumError, ParamError, TaskError, CheckpointError, OptimizerError) as e:
         raise SystemExit(f"error: {e}") from e
@@ -108,6 +109,8 @@ def train(cfg: DictConfig):
         print(f"  {name:<26} best {r['best_fitness']:>10.4g}  (start mean "
               f"{r['initial_mean_fitness']:.4g})  {r['generations']} gens x {r['population']}"
               f"  {r['wall_time']:.1f} s + {r.get('compile_time', float('nan')):.1f} s compile")
+    for path in result.cards:
+        print(f"card: {path}")
     return result
 
 
