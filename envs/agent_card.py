@@ -18,13 +18,19 @@ own replay code and measurement, so each number means what it means in training
 
 Missing parameters keep the hand-written defaults, so ``agent_card([])`` is the card of the
 hand-written agent. ``quick=True`` measures one command, one start and one kick of each
-kind, for tests and CPU previews.
+kind, for tests and CPU previews. ``write_run_card(curriculum, run_dir)`` writes the card of
+a completed run into its folder (``agent_card.json``, ``agent_card.md``): registered as the
+``envs`` card of ``oll.tasks.write_cards``, which ``scripts/train.py`` calls at the end of a
+whole curriculum (``agent_card: quick|full|none``).
 """
 from __future__ import annotations
 
 import contextlib
+import glob
 import io
+import json
 import os
+import re
 import tempfile
 import time
 
@@ -211,3 +217,69 @@ def card_markdown(card: dict, title: str = "Agent card") -> str:
         lines.append(f"\nKickoff kick (standing): kicked {'yes' if k['kicked'] else 'no'}, goal "
                      f"{'yes' if k['in_goal'] else 'no'}, forward {k['dist_forward']:.2f} m.")
     return "\n".join(lines) + "\n"
+
+
+def run_param_files(run_dir: str) -> list:
+    """The parameter files holding a run's learned values: its ``params/all.txt`` (a
+    finished curriculum), else its finished layers' ``params/<layer>.txt`` in name order."""
+    full = os.path.join(run_dir, "params", "all.txt")
+    if os.path.isfile(full):
+        return [full]
+    return [p for p in sorted(glob.glob(os.path.join(run_dir, "params", "*.txt")))
+            if not re.search(r"\.(mean|best|g\d+(\.mean|\.best)?)\.txt$", p)]
+
+
+CARD_FILES = ("agent_card.json", "agent_card.md")
+
+
+def write_card(card: dict, out_dir: str) -> list:
+    """``agent_card.json`` and ``agent_card.md`` of ``card`` into ``out_dir``, each written
+    to a temporary file and renamed (never half written); the paths."""
+    os.makedirs(out_dir, exist_ok=True)
+    paths = []
+    for name, text in zip(CARD_FILES, (json.dumps(card, indent=1), card_markdown(card))):
+        tmp = os.path.join(out_dir, f".{name}.tmp")
+        with open(tmp, "w") as f:
+            f.write(text)
+        paths.append(os.path.join(out_dir, name))
+        os.replace(tmp, paths[-1])
+    return paths
+
+
+def is_robot_curriculum(curriculum) -> bool:
+    """Whether any layer of ``curriculum`` trains a task of ``envs.tasks`` (the Nao's)."""
+    from oll import tasks as task_registry
+
+    decls = task_registry.declarations()
+    return any(layer.task in decls and decls[layer.task].build.__module__.startswith("envs.")
+               for layer in curriculum.layers.values())
+
+
+def _card_mode(run_dir: str):
+    """The ``quick`` flag of the complete card in ``run_dir``, or None where there is none."""
+    paths = [os.path.join(run_dir, n) for n in CARD_FILES]
+    if not all(os.path.isfile(p) for p in paths):
+        return None
+    try:
+        with open(paths[0]) as f:
+            return bool(json.load(f)["quick"])
+    except (OSError, ValueError, KeyError, TypeError):
+        return None
+
+
+def write_run_card(curriculum, run_dir: str, quick: bool = True,
+                   overwrite: bool = True) -> list:
+    """The card of a completed run's ``params/all.txt`` into its folder; the files written
+    (none for a curriculum without the Nao's tasks, or where a card of the same mode exists
+    and ``overwrite`` is false). The body type is the layers' ``task_options.body_type``."""
+    if not is_robot_curriculum(curriculum):
+        return []
+    if not overwrite and _card_mode(run_dir) == quick:
+        return []
+    body_types = {int(layer.task_options.get("body_type", 0))
+                  for layer in curriculum.layers.values()}
+    if len(body_types) != 1:
+        raise ValueError(f"{run_dir}: the layers train body types {sorted(body_types)}; "
+                         "an agent card is of one robot")
+    card = agent_card(run_param_files(run_dir), body_types.pop(), quick)
+    return write_card(card, run_dir)

@@ -11,22 +11,10 @@ layers' ``params/<layer>.txt`` in name order. Writes ``agent_card.json`` and
 """
 import argparse
 import contextlib
-import glob
 import io
 import json
 import os
-import re
 import sys
-
-
-def run_param_files(run_dir: str) -> list:
-    """The parameter files holding a run's learned values (see the module docstring)."""
-    full = os.path.join(run_dir, "params", "all.txt")
-    if os.path.isfile(full):
-        return [full]
-    layers = [p for p in sorted(glob.glob(os.path.join(run_dir, "params", "*.txt")))
-              if not re.search(r"\.(mean|best|g\d+(\.mean|\.best)?)\.txt$", p)]
-    return layers
 
 
 def main(argv=None) -> int:
@@ -43,6 +31,8 @@ def main(argv=None) -> int:
     if a.defaults + bool(a.run_dir) + bool(a.params) != 1:
         raise SystemExit("error: give a run folder, --params files or --defaults (one of them)")
     files = list(a.params)
+    with contextlib.redirect_stdout(io.StringIO()):
+        from envs.agent_card import agent_card, card_markdown, run_param_files, write_card
     if a.run_dir:
         if not os.path.isdir(a.run_dir):
             raise SystemExit(f"error: {a.run_dir}: no such run folder")
@@ -56,18 +46,10 @@ def main(argv=None) -> int:
             read_param_lines(f)
     except ParamError as e:
         raise SystemExit(f"error: {e}") from None
-    with contextlib.redirect_stdout(io.StringIO()):
-        from envs.agent_card import agent_card, card_markdown
     card = agent_card(files, a.body_type, a.quick, a.approach_scenarios)
     out = a.out or a.run_dir
     if out:
-        os.makedirs(out, exist_ok=True)
-        for name, text in (("agent_card.json", json.dumps(card, indent=1)),
-                           ("agent_card.md", card_markdown(card))):
-            tmp = os.path.join(out, f".{name}.tmp")
-            with open(tmp, "w") as f:
-                f.write(text)
-            os.replace(tmp, os.path.join(out, name))
+        write_card(card, out)
     print(json.dumps(card) if a.json else card_markdown(card))
     return 0
 

@@ -39,3 +39,38 @@ def test_bad_invocations_fail_in_one_line(tmp_path):
     bad.write_text("walk_goto.phase_length nan\n")
     r = _run("--params", str(bad))
     assert r.returncode != 0 and "bad.txt" in r.stderr.strip().splitlines()[-1]
+
+
+def test_a_finished_run_of_the_robots_tasks_gets_its_card(tmp_path, monkeypatch):
+    """oll.tasks.write_cards (what run_curriculum calls once a whole curriculum is done)
+    reaches envs.agent_card for the Nao's tasks only, with the run's params/all.txt; a card
+    of the same mode is kept unless told to overwrite it (the replays are stubbed here)."""
+    from envs import agent_card as AC
+    from oll.curriculum import Curriculum
+    from oll.tasks import provided_blocks, write_cards
+
+    calls = []
+
+    def fake_card(files, body_type, quick):
+        calls.append((files, body_type, quick))
+        return {"params": files, "quick": quick}
+
+    monkeypatch.setattr(AC, "agent_card", fake_card)
+    monkeypatch.setattr(AC, "card_markdown", lambda card: "# card\n")
+    synthetic = Curriculum.from_yaml(os.path.join(ROOT, "configs/curriculum/synthetic.yaml"))
+    assert write_cards(synthetic, str(tmp_path), "quick") == [] and calls == []
+    spec = {"name": "kicks", "layer_defaults": {"population": 4, "scenarios": 1},
+            "blocks": {"kick_fast": {"size": 33}},
+            "layers": [{"name": "K", "id": "L1", "task": "kick_fast_primitive",
+                        "open": ["kick_fast"], "generations": 1,
+                        "task_options": {"body_type": 2}}]}
+    robot = Curriculum.from_dict(spec, blocks=provided_blocks(["kick_fast"], body_type=2))
+    (tmp_path / "params").mkdir()
+    (tmp_path / "params" / "all.txt").write_text("")
+    written = write_cards(robot, str(tmp_path), "quick")
+    assert written == [str(tmp_path / n) for n in ("agent_card.json", "agent_card.md")]
+    assert calls == [([str(tmp_path / "params" / "all.txt")], 2, True)]
+    assert json.loads((tmp_path / "agent_card.json").read_text())["quick"] is True
+    assert write_cards(robot, str(tmp_path), "quick", overwrite=False) == []
+    assert len(write_cards(robot, str(tmp_path), "full", overwrite=False)) == 2
+    assert calls[-1][2] is False

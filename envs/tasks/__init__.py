@@ -13,7 +13,7 @@ walk engine, walk-set switching, getups after a fall), ``blocks`` (real defaults
 """
 from envs.tasks import (  # noqa: F401  (registers tasks and providers)
     approach, blocks, dribble, getup, getup_behavior, goto, kick, kick_behavior)
-from oll.tasks import register_defaults
+from oll.tasks import register_card, register_defaults
 
 
 @register_defaults("envs.physics")
@@ -24,3 +24,11 @@ def physics_defaults():
     from envs.nao.model import BuildOptions
 
     return dataclasses.asdict(BuildOptions())
+
+
+@register_card("envs.agent_card")
+def agent_card_of_run(curriculum, run_dir, quick, overwrite):
+    """The agent card of a completed run of the Nao's tasks (``envs.agent_card``)."""
+    from envs.agent_card import write_run_card
+
+    return write_run_card(curriculum, run_dir, quick, overwrite)
