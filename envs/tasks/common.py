@@ -149,30 +149,107 @@ class BallGap:
     ball_radius: float
 
     @classmethod
-    def of(cls, m: mujoco.MjModel):
+    def of(cls, m: mujoco.MjModel, robot: int | None = None):
+        """The gap to every robot's colliders, or to robot ``robot``'s alone (several robots
+        in one world: ``envs.nao.layout`` order)."""
         ball = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "ball")
         # the ball's pair partners that belong to a robot (not the floor or goal: world body)
         ids = sorted({int(g) for a, b in zip(m.pair_geom1, m.pair_geom2)
                       for g in (a, b) if ball in (a, b) and g != ball
                       and m.geom_bodyid[g] != 0})
+        if robot is not None:
+            ids = [g for g in ids if g in set(robot_geoms(m, robot))]
         if not ids:
             raise ValueError("model has no ball-robot contact pairs")
         return cls(np.array(ids), np.array(m.geom_type[ids]), np.array(m.geom_size[ids]),
                    float(m.geom_size[ball][0]))
 
     def __call__(self, geom_xpos, geom_xmat, ball_pos):
-        p = geom_xpos[self.geoms]
-        R = geom_xmat[self.geoms].reshape(-1, 3, 3)
-        local = jnp.einsum("gji,gj->gi", R, ball_pos - p)  # ball centre in each geom frame
-        size = jnp.asarray(self.sizes)
-        box = jnp.linalg.norm(local - jnp.clip(local, -size, size), axis=-1)
-        sphere = jnp.linalg.norm(local, axis=-1) - size[:, 0]
-        seg = local.at[:, 2].set(local[:, 2] - jnp.clip(local[:, 2], -size[:, 1], size[:, 1]))
-        capsule = jnp.linalg.norm(seg, axis=-1) - size[:, 0]
-        t = jnp.asarray(self.types)
-        d = jnp.where(t == int(mujoco.mjtGeom.mjGEOM_BOX), box,
-                      jnp.where(t == int(mujoco.mjtGeom.mjGEOM_SPHERE), sphere, capsule))
+        d = point_distances(self.geoms, self.types, self.sizes, geom_xpos, geom_xmat,
+                            jnp.asarray(ball_pos)[None])
         return jnp.min(d) - self.ball_radius
+
+
+def robot_geoms(m: mujoco.MjModel, robot: int) -> list:
+    """Ids of the geoms of robot ``robot`` (its torso's body tree) that are in any contact
+    pair (floor, ball, robot-robot bumpers)."""
+    from envs.nao.layout import layout
+
+    torso = int(layout(m).torso_body[robot])
+    paired = {int(g) for g in np.concatenate([m.pair_geom1, m.pair_geom2])}
+    return sorted(g for g in paired if int(m.body_rootid[m.geom_bodyid[g]]) == torso)
+
+
+def point_distances(geoms, types, sizes, geom_xpos, geom_xmat, points):
+    """(P,) distance (m) from each of ``points`` (P, 3) to the nearest of the boxes, spheres
+    and capsules ``geoms`` (0 inside a box, negative inside a sphere or capsule)."""
+    p = geom_xpos[geoms]
+    R = geom_xmat[geoms].reshape(-1, 3, 3)
+    local = jnp.einsum("gji,pgj->pgi", R, points[:, None, :] - p[None])  # in each geom frame
+    size = jnp.asarray(sizes)
+    box = jnp.linalg.norm(local - jnp.clip(local, -size, size), axis=-1)
+    sphere = jnp.linalg.norm(local, axis=-1) - size[:, 0]
+    seg = local.at[..., 2].set(local[..., 2] - jnp.clip(local[..., 2], -size[:, 1], size[:, 1]))
+    capsule = jnp.linalg.norm(seg, axis=-1) - size[:, 0]
+    t = jnp.asarray(types)
+    d = jnp.where(t == int(mujoco.mjtGeom.mjGEOM_BOX), box,
+                  jnp.where(t == int(mujoco.mjtGeom.mjGEOM_SPHERE), sphere, capsule))
+    return jnp.min(d, axis=-1)
+
+
+def _surface_samples(gtype: int, size, spacing: float):
+    """(K, 3) points in a geom's frame and (K,) radii that cover its surface: a box's surface
+    grid, a capsule's axis (radius r), a sphere's centre (radius r)."""
+    if gtype == int(mujoco.mjtGeom.mjGEOM_BOX):
+        axes = [np.linspace(-s, s, max(2, int(np.ceil(2 * s / spacing)) + 1)) for s in size]
+        g = np.stack(np.meshgrid(*axes, indexing="ij"), -1).reshape(-1, 3)
+        on = np.any(np.isclose(np.abs(g), np.asarray(size)[None]), axis=1)
+        return g[on], np.zeros(int(on.sum()))
+    if gtype == int(mujoco.mjtGeom.mjGEOM_SPHERE):
+        return np.zeros((1, 3)), np.array([size[0]])
+    n = max(2, int(np.ceil(2 * size[1] / spacing)) + 1)
+    z = np.linspace(-size[1], size[1], n)
+    return np.stack([np.zeros(n), np.zeros(n), z], -1), np.full(n, size[0])
+
+
+@dataclasses.dataclass(frozen=True)
+class RobotGap:
+    """Least distance (m) between the colliders of two robots ``a`` and ``b`` of one world
+    (boxes, spheres, capsules; negative or 0 when they touch), from geom poses.
+
+    Each robot's surfaces are sampled every ``spacing`` m and measured against the other's
+    exact shapes, both ways, so the true gap is at least the returned one minus
+    ``spacing / sqrt(2)`` (a crossing between samples is missed by at most that)."""
+
+    a: tuple  # (geoms, types, sizes, sample geom index, sample points, sample radii)
+    b: tuple
+    spacing: float
+
+    @classmethod
+    def of(cls, m: mujoco.MjModel, a: int = 0, b: int = 1, spacing: float = 0.02):
+        def side(robot):
+            ids = np.array(robot_geoms(m, robot))
+            sg, sp, sr = [], [], []
+            for g in ids:
+                pts, rad = _surface_samples(int(m.geom_type[g]), m.geom_size[g], spacing)
+                sg.append(np.full(len(pts), g)), sp.append(pts), sr.append(rad)
+            return (ids, np.array(m.geom_type[ids]), np.array(m.geom_size[ids]),
+                    np.concatenate(sg), np.concatenate(sp), np.concatenate(sr))
+
+        return cls(side(a), side(b), spacing)
+
+    @staticmethod
+    def _samples(s, geom_xpos, geom_xmat):
+        g, pts = s[3], jnp.asarray(s[4])
+        R = geom_xmat[g].reshape(-1, 3, 3)
+        return geom_xpos[g] + jnp.einsum("kij,kj->ki", R, pts)
+
+    def __call__(self, geom_xpos, geom_xmat):
+        ab = point_distances(*self.b[:3], geom_xpos, geom_xmat,
+                             self._samples(self.a, geom_xpos, geom_xmat)) - self.a[5]
+        ba = point_distances(*self.a[:3], geom_xpos, geom_xmat,
+                             self._samples(self.b, geom_xpos, geom_xmat)) - self.b[5]
+        return jnp.minimum(jnp.min(ab), jnp.min(ba))
 
 
 @dataclasses.dataclass(frozen=True)

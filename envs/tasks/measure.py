@@ -15,10 +15,12 @@ key            shape     meaning
 ``ball_vel``   (T, 3)    ball velocity, m/s
 ``ball_gap``   (T,)      m between the ball's surface and the nearest robot collider,
                          negative when they overlap (``envs.tasks.common.BallGap``)
+``ball_gaps``  (T, R)    the same per robot, in a world of R robots (the kickoff)
 =============  ========  =====================================================================
 
-Entry points: :func:`kick` (``rec, ball0, skill_start``) and :func:`getup`
-(``rec, start, window``); the fitness functions of ``envs.tasks.fitness`` read their dicts.
+Entry points: :func:`kick` (``rec, ball0, skill_start``), :func:`kickoff` (two robots:
+``rec, ball0, touch_start, kick_start``) and :func:`getup` (``rec, start, window``); the
+fitness functions of ``envs.tasks.fitness`` read their dicts.
 
 Kicks. Touches are counted from the ball gap with hysteresis: a touch starts when the gap
 falls below ``TOUCH_GAP`` after it had been above ``RELEASE_GAP`` (one contact that flickers
@@ -84,27 +86,47 @@ def getup(rec, start, window=GETUP_WINDOW):
             "fall_time": start, "fell": fell}
 
 
+def _speed_rise(ball_vel):
+    """(T,) bool: cycles in which the ball's horizontal speed rose by more than ``TOUCH_DV``."""
+    speed = jnp.linalg.norm(jnp.asarray(ball_vel)[:, :2], axis=-1)
+    return jnp.diff(speed, prepend=jnp.zeros_like(speed[:1])) > TOUCH_DV  # a hit speeds it up
+
+
+def _recent_gap(gap):
+    """(..., T): the smaller of each cycle's gap and the previous cycle's."""
+    return jnp.minimum(gap, jnp.concatenate([gap[..., :1], gap[..., :-1]], axis=-1))
+
+
 def contact_cycles(gap, ball_vel=None):
     """(T,) bool: cycles with robot-ball contact (gap below ``TOUCH_GAP``, or the ball's
     horizontal speed jumping up near the robot, see the module docstring)."""
     gap = jnp.asarray(gap)
     contact = gap < TOUCH_GAP
     if ball_vel is not None:
-        speed = jnp.linalg.norm(jnp.asarray(ball_vel)[:, :2], axis=-1)
-        dv = jnp.diff(speed, prepend=jnp.zeros_like(speed[:1]))  # a hit speeds the ball up
-        near = jnp.minimum(gap, jnp.concatenate([gap[:1], gap[:-1]])) < NEAR_GAP
-        contact = contact | ((dv > TOUCH_DV) & near)
+        contact = contact | (_speed_rise(ball_vel) & (_recent_gap(gap) < NEAR_GAP))
     return contact
 
 
-def touches(gap, start_time=0.0, ball_vel=None, t=None):
+def shared_contact_cycles(gaps, ball_vel):
+    """(R, T) bool: :func:`contact_cycles` of R robots around one ball (``gaps`` (R, T)),
+    a speed rise counted for the nearest robot only (one touch is not one of each robot
+    standing within ``NEAR_GAP``)."""
+    gaps = jnp.asarray(gaps)
+    recent = _recent_gap(gaps)
+    nearest = recent <= jnp.min(recent, axis=0, keepdims=True)
+    return (gaps < TOUCH_GAP) | (_speed_rise(ball_vel)[None] & (recent < NEAR_GAP) & nearest)
+
+
+def touches(gap, start_time=0.0, ball_vel=None, t=None, contact=None):
     """(number of touches, end time of the first touch cycle or -1) after ``start_time``.
 
-    A contact already on when the skill starts is not a touch until the gap has opened once
-    (such a trial is void anyway: see ``contact_at_start``)."""
+    ``contact``: the (T,) contact cycles if already known (:func:`shared_contact_cycles`),
+    else :func:`contact_cycles` of ``gap`` and ``ball_vel``. A contact already on when the
+    skill starts is not a touch until the gap has opened once (such a trial is void anyway:
+    see ``contact_at_start``)."""
     gap = jnp.asarray(gap)
     t = (jnp.arange(gap.shape[0]) + 1) * CYCLE if t is None else jnp.asarray(t)
-    contact = contact_cycles(gap, ball_vel)
+    contact = contact_cycles(gap, ball_vel) if contact is None else jnp.asarray(contact, bool)
 
     def body(c, x):
         in_contact, n, first = c
@@ -168,15 +190,17 @@ def crossed_in_goal(ball, radius=field.BALL_RADIUS):
     return jnp.any(past) & ok
 
 
-def kick(rec, ball0, skill_start, radius=field.BALL_RADIUS):
+def kick(rec, ball0, skill_start, radius=field.BALL_RADIUS, contact=None):
     """Measurements of a kick trial whose skill started at ``skill_start`` (s), the ball at
-    rest at ``ball0`` before it (see the fitness functions in ``envs.tasks.fitness``)."""
+    rest at ``ball0`` before it (see the fitness functions in ``envs.tasks.fitness``).
+    ``contact``: the kicker's (T,) contact cycles where several robots share the ball
+    (:func:`shared_contact_cycles`); else from ``rec["ball_gap"]``."""
     t = times(rec)
     raw = jnp.asarray(rec["ball"])
     ball = clip_at_end_line(raw, radius)
     gap = jnp.asarray(rec["ball_gap"])
     ball0 = jnp.asarray(ball0)
-    n, first = touches(gap, skill_start, rec["ball_vel"], t)
+    n, first = touches(gap, skill_start, rec["ball_vel"], t, contact)
     pre = jnp.any((gap < START_CLEARANCE) & (t <= skill_start + _EPS))
     travel = jnp.linalg.norm(ball[-1, :2] - ball0[:2])
     forward = ball[-1, 0] - ball0[0]
@@ -192,3 +216,36 @@ def kick(rec, ball0, skill_start, radius=field.BALL_RADIUS):
         "in_goal": crossed_in_goal(raw, radius),
         "fell": jnp.any(jnp.asarray(rec["fallen"], bool) & (t > skill_start + _EPS)),
     }
+
+
+def kickoff(rec, ball0, touch_start, kick_start, radius=field.BALL_RADIUS):
+    """Measurements of a two-robot kickoff (KickOff_Kick_Behavior): robot 0 touches, robot 1
+    kicks. ``rec["ball_gaps"]`` (T, 2) and ``rec["fallen"]`` (T, 2) hold both robots' gaps
+    and falls; ``touch_start`` / ``kick_start`` (s) are the two skills' starts.
+
+    The kick's measurements are :func:`kick`'s for the kicker (its contacts only, a speed
+    rise counted for the nearer robot), with ``fell`` the kicker's. Added:
+    - ``touch_time`` / ``kicker_first_contact``: end of each robot's first contact cycle
+      (-1: none), counted from the trial's start;
+    - ``touches_before_kicker``: the toucher's separate touches before the kicker's first
+      contact (a second one is the taker's double touch, which hands the kickoff over);
+    - ``touch_contact_at_start``: the toucher within ``START_CLEARANCE`` of the ball at or
+      before its skill's start;
+    - ``touched_first``: the toucher touched the ball exactly once, in a cycle before the
+      kicker's first contact, from a clear start (so ``kicked`` with ``touched_first`` is
+      a touch by one robot, then a kick by another).
+    """
+    t = times(rec)
+    gaps = jnp.asarray(rec["ball_gaps"])
+    contact = shared_contact_cycles(gaps.T, rec["ball_vel"])
+    _, first_kicker = touches(gaps[:, 1], 0.0, t=t, contact=contact[1])
+    before = (first_kicker < 0) | (t < first_kicker - _EPS)
+    n_touch, first_touch = touches(gaps[:, 0], 0.0, t=t, contact=contact[0] & before)
+    pre = jnp.any((gaps[:, 0] < START_CLEARANCE) & (t <= touch_start + _EPS))
+    kicker = {**rec, "ball_gap": gaps[:, 1], "fallen": jnp.asarray(rec["fallen"])[:, 1]}
+    mm = kick(kicker, ball0, kick_start, radius, contact=contact[1])
+    touched_first = ~pre & (n_touch == 1) & (first_touch >= 0)
+    return {**mm, "touched_first": touched_first, "touch_time": first_touch,
+            "kicker_first_contact": first_kicker, "touches_before_kicker": n_touch,
+            "touch_contact_at_start": pre,
+            "toucher_fell": jnp.any(jnp.asarray(rec["fallen"])[:, 0])}

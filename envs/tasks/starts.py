@@ -69,6 +69,13 @@ def push_clear(gap: common.BallGap, geom_xpos, geom_xmat, ball, direction, clear
     def g(s):
         return gap(geom_xpos + s * step, geom_xmat, ball)
 
+    return bisect_clear(g, clearance, reach, iters)
+
+
+def bisect_clear(g, clearance, reach: float = 1.0, iters: int = 24):
+    """The least shift s in [0, ``reach``] with ``g(s) >= clearance`` (0 if ``g(0)`` already
+    is), by bisection: the upper end, which always satisfies it when ``g(reach)`` does."""
+
     def body(_, lohi):
         lo, hi = lohi
         mid = 0.5 * (lo + hi)
@@ -81,12 +88,19 @@ def push_clear(gap: common.BallGap, geom_xpos, geom_xmat, ball, direction, clear
 
 def behind_ball(mx, gap: common.BallGap, stand_q, root: int, qadr, ball_qadr: int, ball0,
                 offset, key, xy_noise: float, yaw_noise: float, joint_noise: float,
-                clearance: float):
+                clearance: float, max_x: float | None = None):
     """(qpos, gap at the start): the stand pose at ``offset`` (x, y, yaw) from the ball with
-    uniform beam noise and Gaussian joint noise, pushed back until ``clearance`` clear."""
+    uniform beam noise and Gaussian joint noise, pushed back until ``clearance`` clear.
+    ``max_x``: the beam's x (after the noise) clamped to at most this, as the server keeps
+    a beam in the robot's own half (x <= 0).
+    In a world of several robots, ``root``/``qadr`` pick the robot that is placed, ``gap``
+    must be that robot's (``BallGap.of(m, robot)``) and ``stand_q`` is the whole world's
+    qpos, its other robots left where they are."""
     k1, k2, k3 = jax.random.split(key, 3)
     xy = ball0[:2] + offset[:2] + jax.random.uniform(k1, (2,), minval=-xy_noise,
                                                      maxval=xy_noise)
+    if max_x is not None:
+        xy = xy.at[0].set(jnp.minimum(xy[0], max_x))
     yaw = offset[2] + jax.random.uniform(k2, (), minval=-yaw_noise, maxval=yaw_noise)
     q = common.place_robot(stand_q, root, xy, yaw)
     q = q.at[qadr].add(joint_noise * jax.random.normal(k3, qadr.shape))
@@ -101,6 +115,49 @@ def behind_ball(mx, gap: common.BallGap, stand_q, root: int, qadr, ball_qadr: in
     q = q.at[root:root + 2].add(s * direction)
     g = gap(d.geom_xpos + s * jnp.concatenate([direction, jnp.zeros(1)]), d.geom_xmat, ball0)
     return q, g
+
+
+def rotate_offset(offset, bearing):
+    """A ball offset (x, y, yaw) of a skill learned facing +x, turned by ``bearing`` (rad)
+    about the ball: the same stance relative to the ball, approached from another side."""
+    c, s = jnp.cos(bearing), jnp.sin(bearing)
+    return jnp.array([c * offset[0] - s * offset[1], s * offset[0] + c * offset[1],
+                      offset[2] + bearing])
+
+
+def kickoff_pair(mx, gaps, robot_gap: common.RobotGap, stand_q, roots, qadrs, ball_qadr: int,
+                 ball0, offsets, key, xy_noise: float, yaw_noise: float, joint_noise: float,
+                 clearance: float, robot_clearance: float, reach: float = 1.0,
+                 max_x: float | None = 0.0):
+    """(qpos, (2,) gaps to the ball, gap between the robots) of a two-robot kickoff start.
+
+    Robot 1 (the kicker) is placed first, robot 0 (the toucher) next, each as
+    :func:`behind_ball` (its offset, beam noise, joint noise, the beam kept in the own half
+    (torso x <= ``max_x``, the server's rule; the ball is at the centre spot), pushed back
+    from the ball until ``clearance`` clear). Then the toucher is pushed further straight
+    away from the ball until the robots' colliders are ``robot_clearance`` apart
+    (``common.RobotGap``); moving away from the ball keeps it clear of the ball (and, the
+    ball at x = 0, in the own half)."""
+    k0, k1 = jax.random.split(key)
+    q, _ = behind_ball(mx, gaps[1], stand_q, roots[1], qadrs[1], ball_qadr, ball0, offsets[1],
+                       k1, xy_noise, yaw_noise, joint_noise, clearance, max_x)
+    q, _ = behind_ball(mx, gaps[0], q, roots[0], qadrs[0], ball_qadr, ball0, offsets[0], k0,
+                       xy_noise, yaw_noise, joint_noise, clearance, max_x)
+    d = kinematics(mx, q)
+    r0 = roots[0]
+    away = q[r0:r0 + 2] - ball0[:2]
+    direction = away / jnp.maximum(jnp.linalg.norm(away), 1e-9)
+    step = jnp.concatenate([direction, jnp.zeros(1)])
+    mine = jnp.zeros(d.geom_xpos.shape[0]).at[jnp.asarray(robot_gap.a[0])].set(1.0)[:, None]
+
+    def g(s):
+        return robot_gap(d.geom_xpos + s * mine * step, d.geom_xmat)
+
+    s = bisect_clear(g, robot_clearance, reach)
+    q = q.at[r0:r0 + 2].add(s * direction)
+    d = kinematics(mx, q)
+    ball_gaps = jnp.stack([gp(d.geom_xpos, d.geom_xmat, ball0) for gp in gaps])
+    return q, ball_gaps, robot_gap(d.geom_xpos, d.geom_xmat)
 
 
 # ----------------------------------------------------------------------------------------
