@@ -8,7 +8,8 @@ Loops over the registry, so a new task is checked without editing this file. One
 one compiled evaluator per task serve both policies (the policy is an input), 2 scenarios
 (getups: 3, one of each kind of start: placed lying, pushed, out of walking). The default
 suite checks one task of each family (tasks declared with the same config type share their
-builder: the six kicks, the two getups, the two walk courses); ``-m slow`` checks the others.
+builder: the six kicks, the two getups, the two walk courses); ``-m slow`` checks the others
+and the two-robot kickoff (``SLOW_FAMILIES``).
 """
 import jax
 import jax.numpy as jnp
@@ -32,12 +33,14 @@ def _family(name):
     return type(tasks.declaration(name).config).__name__
 
 
-# the first task of each family runs by default, the rest under -m slow
+# the first task of each family runs by default, the rest under -m slow; so do families
+# whose one task compiles for minutes on 2 cores (the two-robot kickoff: ~150 s)
+SLOW_FAMILIES = {"KickoffBehaviorConfig"}
 _FIRST = {}
 for _n in DECLARED:
     _FIRST.setdefault(_family(_n), _n)
-NULL_CASES = [n if _FIRST[_family(n)] == n else pytest.param(n, marks=pytest.mark.slow)
-              for n in DECLARED]
+NULL_CASES = [n if _FIRST[_family(n)] == n and _family(n) not in SLOW_FAMILIES
+              else pytest.param(n, marks=pytest.mark.slow) for n in DECLARED]
 
 
 def _curriculum(scenarios=2):
@@ -48,7 +51,7 @@ def _curriculum(scenarios=2):
 
 def test_every_robot_task_is_declared_with_a_failure_value():
     robot = [n for n in tasks.available() if not n.startswith("synthetic_")]
-    assert sorted(robot) == DECLARED and len(DECLARED) == 18
+    assert sorted(robot) == DECLARED and len(DECLARED) == 19
     assert all(tasks.declaration(n).failure is not None for n in DECLARED)
 
 
@@ -66,8 +69,8 @@ def _covering_key(task, n):
 
 def test_every_family_has_a_default_null_policy_check():
     defaults = [c for c in NULL_CASES if isinstance(c, str)]
-    assert {_family(n) for n in defaults} == {_family(n) for n in DECLARED}
-    assert len(defaults) == len({_family(n) for n in DECLARED}) == 7
+    assert {_family(n) for n in defaults} == {_family(n) for n in DECLARED} - SLOW_FAMILIES
+    assert len(defaults) == len({_family(n) for n in DECLARED} - SLOW_FAMILIES) == 7
 
 
 @pytest.mark.parametrize("task_id", NULL_CASES)

@@ -48,7 +48,7 @@ def test_bad_options_name_the_task_and_its_fields():
                                                      r"'blok'.*known options: \['block'"):
         tasks.resolved_config("synthetic_sub", blok="a", target_seed=1)
     with pytest.raises(tasks.TaskError, match="not implemented; available tasks"):
-        tasks.resolved_config("kickoff_kick_behavior")
+        tasks.resolved_config("no_such_task")
 
 
 def test_every_declared_task_opens_blocks_of_the_curriculum():

@@ -5,14 +5,15 @@ its builder, its fitness): ``getup`` (GetUp_Front/Back_Primitive), ``kick`` (the
 primitives), ``goto`` (Walk_GoToTarget, Walk_Sprint on a walk course), ``dribble``
 (Walk_PositionToDribble), ``approach`` (Walk_ApproachToKick), ``kick_behavior`` (the four
 kick behaviours: approach, then kick), ``getup_behavior`` (the two getup behaviours: get
-up, then walk). Shared: ``base`` (body type, physics options), ``starts`` (start samplers),
+up, then walk), ``kickoff`` (KickOff_Kick_Behavior: two robots, a touch, then the kick).
+Shared: ``base`` (body type, physics options), ``starts`` (start samplers),
 ``measure`` (every trial measurement, also used by the MuJoCo C replays), ``fitness``
 (Appendix A's formulas), ``common`` (world, policy, recorder, batched evaluation),
 ``course`` (the walk-course format and score), ``walking`` (the walking agent:
 walk engine, walk-set switching, getups after a fall), ``blocks`` (real defaults, bounds and scales of the curriculum's skill and walk blocks).
 """
 from envs.tasks import (  # noqa: F401  (registers tasks and providers)
-    approach, blocks, dribble, getup, getup_behavior, goto, kick, kick_behavior)
+    approach, blocks, dribble, getup, getup_behavior, goto, kick, kick_behavior, kickoff)
 from oll.tasks import register_card, register_defaults
 
 

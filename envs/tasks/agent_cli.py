@@ -10,7 +10,8 @@ The tasks it replays are those whose agent is the walking agent, apart from the 
 courses (``scripts/evaluate.py course``):
 - the ball tasks: Walk_PositionToDribble, Walk_ApproachToKick and the four kick behaviours,
   whose robot and ball are placed from ``sample_start(key) -> (pose, ball)``;
-- the getup behaviours, started from the MJX start state itself
+- the getup behaviours and KickOff_Kick_Behavior (two robots in one world: ``n_robots``
+  and ``with_ball`` in the task's info), started from the MJX start state itself
   (``state_start(theta, key) -> (qpos, qvel, agent)``).
 
 Their starts, agent, record and score are the training task's own (the same functions), so
@@ -122,13 +123,16 @@ def evaluate_agent_task(layer: str, param_files=(), body_type: int = 0, scenario
 
     cur, lay, options, task = build_layer(curriculum, layer, body_type=body_type,
                                           task_options=task_options, scenarios=scenarios)
-    if not (task.info.get("ball_task") or "state_start" in task.info):
+    info = task.info
+    if not (info.get("ball_task") or "state_start" in info):
         raise SystemExit(f"error: layer {layer!r} (task {lay.task!r}) is not a walking-agent "
-                         "task (dribble, approach, kick or getup behaviour; walk courses: "
-                         "scripts/evaluate.py course)")
+                         "task (dribble, approach, kick, getup or kickoff behaviour; walk "
+                         "courses: scripts/evaluate.py course)")
     reg = cur.registry
     theta = reg.read_param_files(list(param_files)) if param_files else reg.defaults
-    m = common.world(body_type, 1, bool(task.info.get("ball_task")), options.get("physics"))[0]
+    m = common.world(body_type, info.get("n_robots", 1),
+                     bool(info.get("ball_task") or info.get("with_ball")),
+                     options.get("physics"))[0]
     frames = renderer = camera = None
     every = 1
     if video:
