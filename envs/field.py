@@ -17,6 +17,7 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 
+from envs.nao.colliders import robot_colliders, robot_prefix
 from envs.nao.geometry import quat_mul, sole_corners, yaw_quat
 
 # --- dimensions (facts section 5) ---
@@ -122,8 +123,6 @@ def add_ball(worldbody, pos=(0.0, 0.0, BALL_RADIUS)):
 
 def add_contact_pairs(contact, types, with_ball, o):
     """The explicit contact pairs of a world (see the module docstring)."""
-    from envs.nao.model import robot_colliders, robot_prefix
-
     n = len(types)
     floor_friction = _fmt((o.floor_friction, o.floor_friction, 0.005, 0.0001, 0.0001))
     for i, t in enumerate(types):

@@ -40,31 +40,40 @@ Frames: MuJoCo world = SimSpark field frame (x to the opponent goal, y left, z u
 body frame x forward, y left, z up. Joint angles keep SimSpark's signs (positive hip pitch
 flexes the hip, negative knee flexes the knee, positive ankle pitch lifts the toes).
 """
-from envs.nao.constants import (  # noqa: F401
-    JOINT_NAMES,
-    JOINT_NAMES_TOES,
-    N_HINGES,
-    N_HINGES_TOES,
-    joint_names,
-    stand_pose_deg,
-)
-from envs.nao.layout import Layout, joint_ranges, layout, max_speeds  # noqa: F401
-from envs.nao.model import BuildOptions, build_mjcf, build_model  # noqa: F401
-from envs.nao.obs import Obs, fallen, gravity_in_torso  # noqa: F401
-from envs.nao.servo import (  # noqa: F401
-    NaoConfig,
-    ServoConfig,
-    physics_step_c,
-    physics_step_mjx,
-    servo_rows,
-    velocity_command,
-)
-from envs.nao.sim import CSim  # noqa: F401
+import importlib
+
+# The API by submodule, imported on first use (PEP 562): importing a light submodule such as
+# envs.nao.geometry or envs.nao.colliders does not build the MuJoCo model code, and
+# envs.field (which needs those two) and envs.nao.model (which builds a world on the field)
+# import each other in no cycle through this package.
+_EXPORTS = {
+    "constants": ("JOINT_NAMES", "JOINT_NAMES_TOES", "N_HINGES", "N_HINGES_TOES",
+                  "joint_names", "stand_pose_deg"),
+    "layout": ("Layout", "joint_ranges", "layout", "max_speeds"),
+    "model": ("BuildOptions", "build_mjcf", "build_model"),
+    "obs": ("Obs", "fallen", "gravity_in_torso"),
+    "servo": ("NaoConfig", "ServoConfig", "physics_step_c", "physics_step_mjx", "servo_rows",
+              "velocity_command"),
+    "sim": ("CSim",),
+}
+_WHERE = {name: module for module, names in _EXPORTS.items() for name in names}
+__all__ = [  # noqa: PLE0604  (the names of _EXPORTS, sorted)
+    *sorted(_WHERE), "model_card", "stand_pose"]
+
+
+def __getattr__(name):
+    if name in _WHERE:
+        value = getattr(importlib.import_module(f"envs.nao.{_WHERE[name]}"), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'envs.nao' has no attribute {name!r}")
 
 
 def stand_pose(body_type: int = 0):
     """Joint targets (rad, JOINT order of the type) of the release's stand pose."""
     import numpy as np
+
+    from envs.nao.constants import joint_names, stand_pose_deg
 
     p = stand_pose_deg(body_type)
     return np.deg2rad([p[n] for n in joint_names(body_type)])

@@ -37,7 +37,9 @@ import xml.etree.ElementTree as ET
 import mujoco
 import numpy as np
 
+from envs import field
 from envs.nao import constants as C
+from envs.nao.colliders import robot_prefix
 from envs.nao.solver import EXACT_LINESEARCH_TAG
 
 # --------------------------------------------------------------------------------------
@@ -113,29 +115,6 @@ class BuildOptions:
     # which reads as touches; 0.5 lets it settle and leaves the drop bounce unchanged
     ball_floor_impedance: float = 0.5
     goal_colliders: bool = True  # goal posts and bar collide with the ball (capsules; not the robot)
-
-
-# Names of the collider geoms of one robot (without prefix), per contact set.
-_COLLIDERS_FULL = (
-    "torso", "neck", "head", "l_upperarm", "l_lowerarm", "r_upperarm", "r_lowerarm",
-    "l_thigh", "l_shank", "l_foot", "r_thigh", "r_shank", "r_foot",
-)
-_COLLIDERS_LEGS = ("torso", "head", "l_thigh", "l_shank", "l_foot", "r_thigh", "r_shank", "r_foot")
-_COLLIDERS_FEET = ("l_foot", "r_foot")
-_BALL_LEGS = ("l_thigh", "l_shank", "l_foot", "r_thigh", "r_shank", "r_foot")
-
-
-def robot_colliders(body_type: int, which: str) -> tuple:
-    base = {"full": _COLLIDERS_FULL, "legs": _COLLIDERS_LEGS, "feet": _COLLIDERS_FEET,
-            "ball_legs": _BALL_LEGS}[which]
-    if body_type == 4:
-        base = base + ("l_toe", "r_toe")
-    return base
-
-
-def robot_prefix(i: int, n_robots: int) -> str:
-    """Name prefix of robot i: '' for a single robot, 'r{i}_' otherwise."""
-    return "" if n_robots == 1 else f"r{i}_"
 
 
 # --------------------------------------------------------------------------------------
@@ -314,8 +293,6 @@ def build_mjcf(body_type=0, n_robots: int = 1, with_ball: bool = True,
                options: BuildOptions = BuildOptions(), body_types=None) -> str:
     """MJCF text of a world: field, `n_robots` Naos (types `body_types` or all `body_type`),
     and optionally the ball."""
-    from envs import field  # local import: field imports this module's helpers
-
     types = tuple(body_types) if body_types is not None else (body_type,) * n_robots
     if len(types) != n_robots:
         raise ValueError("body_types must have n_robots entries")
@@ -387,8 +364,6 @@ def build_model(body_type: int = 0, n_robots: int = 1, with_ball: bool = True,
 
 def _set_ball_drag(m: mujoco.MjModel) -> None:
     """SimSpark's ball drag (linear 0.01, angular 5e-5) as damping of the ball's free joint."""
-    from envs import field
-
     j = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, "ball_root")
     d0 = m.jnt_dofadr[j]
     m.dof_damping[d0:d0 + 3] = field.BALL_LINEAR_DRAG
