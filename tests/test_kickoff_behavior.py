@@ -45,13 +45,13 @@ def _record(task, touch_at=None, kick_at=None, kicker_first=False, double=False,
     ball = np.tile([0.0, 0.0, R], (T, 1))
     gaps = np.full((T, 2), 0.05)
     if touch_at is not None:
-        k = int(round(touch_at / CYCLE)) - 1
+        k = round(touch_at / CYCLE) - 1
         gaps[k, 0] = -0.002
         ball[k + 1:, 1] -= 0.03
         if double:
             gaps[k + 5, 0] = -0.002
     if kick_at is not None:
-        k = int(round(kick_at / CYCLE)) - 1
+        k = round(kick_at / CYCLE) - 1
         gaps[k, 1] = -0.003
         n = 60
         path = np.linspace(ball[k], np.array(end, float), n)
@@ -64,9 +64,10 @@ def _record(task, touch_at=None, kick_at=None, kicker_first=False, double=False,
         ball[11:, 0] += 0.02
     vel = np.gradient(ball, CYCLE, axis=0)
     started = t >= 0.2 + CYCLE - 1e-6
-    return {k: jnp.asarray(v) for k, v in dict(
-        time=t.astype(np.float32), ball=ball, ball_vel=vel, ball_gaps=gaps,
-        fallen=np.zeros((T, 2), bool), touch_started=started, kick_started=started).items()}
+    rec = {"time": t.astype(np.float32), "ball": ball, "ball_vel": vel, "ball_gaps": gaps,
+           "fallen": np.zeros((T, 2), bool), "touch_started": started,
+           "kick_started": started}
+    return {k: jnp.asarray(v) for k, v in rec.items()}
 
 
 def test_f_kickoff_scores_every_branch_of_appendix_a(kickoff):
