@@ -75,9 +75,9 @@ def test_learner_beats_random_search_at_equal_evaluations(name, tmp_path, random
 def test_learner_resumes_bit_identical_inside_a_reopening_layer(name, tmp_path):
     """Stopped inside Sub_A, inside Sub_B and twice inside Joint (which uses both and reopens
     their seam coordinates): the same store, history and parameter files as one run."""
-    cur, opt = synthetic((8, 8, 12), population=8, scenarios=1), optimizer_config(name)
+    cur, opt = synthetic((6, 6, 8), population=8, scenarios=1), optimizer_config(name)
     full = run(cur, tmp_path / "full", opt)
-    for stop in (4, 8, 8, 4):
+    for stop in (4, 6, 4, 2):  # stops at Sub_A 4, Sub_B 4, Joint 2, Joint 4
         run(cur, tmp_path / "part", opt, stop_after_generations=stop)
     part = run(cur, tmp_path / "part", opt)
     assert part.completed == full.completed == ["Sub_A", "Sub_B", "Joint"]
