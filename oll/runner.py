@@ -255,9 +255,11 @@ def _run_layers(curriculum, run_dir, ckpt, order, run: _Progress, seed, checkpoi
         left = None if stop_after is None else stop_after - run.ran
         if left is not None and left <= 0:
             break
-        state = _resume_state(curriculum, run_dir, ckpt, name, run, seed, optimizer)
-        save = _saver(curriculum, run_dir, ckpt, run, on_layer_done)
-        r = train_layer(curriculum, name, run.theta, seed, optimizer=optimizer, state=state,
+        cur = _with_chosen_seam(curriculum, name, run.theta, run_dir, optimizer,
+                                checkpoint_every)
+        state = _resume_state(cur, run_dir, ckpt, name, run, seed, optimizer)
+        save = _saver(cur, run_dir, ckpt, run, on_layer_done)
+        r = train_layer(cur, name, run.theta, seed, optimizer=optimizer, state=state,
                         rows=run.history.get(name, ()), checkpoint_every=checkpoint_every,
                         max_generations=left, select=select, checkpoint=save,
                         progress_fn=progress_fn)
@@ -267,6 +269,21 @@ def _run_layers(curriculum, run_dir, ckpt, order, run: _Progress, seed, checkpoi
         if not r.finished:
             break
     return run
+
+
+def _with_chosen_seam(curriculum, name, theta, run_dir, optimizer, checkpoint_every):
+    """The curriculum as layer ``name`` trains in it: for a layer with ``seam: auto``, with
+    the reopened parameters ``oll.seams.select_seam`` chooses on the current store (made
+    once, in ``<run_dir>/seams/<layer>``, and read back from there on resume)."""
+    layer = curriculum.layers[name]
+    if layer.seam != "auto":
+        return curriculum
+    from oll import seams
+
+    choice = seams.select_seam(curriculum, name, theta, os.path.join(run_dir, "seams", name),
+                               optimizer=optimizer, checkpoint_every=checkpoint_every,
+                               **seams.options_of(layer))
+    return seams.with_reopen(curriculum, name, choice.reopen)
 
 
 def _resume_state(curriculum, run_dir, ckpt, name, run: _Progress, seed, optimizer):

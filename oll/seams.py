@@ -162,7 +162,8 @@ def select_seam(curriculum: Curriculum, layer: str, theta: np.ndarray, run_dir: 
                 merge_evaluations: bool = True) -> SeamChoice:
     """Measure sensitivities, race the candidate masks, and return (and record) the winner.
 
-    ``generations`` is each candidate's race budget (default: the layer's own budget).
+    ``generations`` is each candidate's race budget (default: a quarter of the layer's
+    own, at least one generation).
     A finished selection in ``run_dir`` is returned as recorded if it was made for the
     same layer, pool and store; any other refuses the folder untouched."""
     from oll.runner import _digest
@@ -188,6 +189,8 @@ def select_seam(curriculum: Curriculum, layer: str, theta: np.ndarray, run_dir: 
     masks = candidate_masks(names, sens["gain"], sizes)
     curricula = {label: with_reopen(curriculum, layer, mask, tag=f"seam:{label}")
                  for label, mask in masks.items()}
+    if generations is None:
+        generations = max(1, curriculum.layers[layer].budget.generations // 4)
     study = run_study(curricula, layer, list(seeds), os.path.join(run_dir, "race"),
                       init_theta=theta, generations=generations,
                       checkpoint_every=checkpoint_every, optimizer=dict(optimizer or {}),

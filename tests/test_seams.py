@@ -63,11 +63,12 @@ def test_ties_go_to_the_smaller_mask():
 
 
 def test_select_seam_races_and_records_its_choice(tmp_path, monkeypatch):
-    cur = synthetic("cll", joint_gens=20)
+    cur = synthetic("cll", joint_gens=80)
     theta = learned_store(cur)
     choice = seams.select_seam(cur, "Joint", theta, str(tmp_path), sizes=(2, 8), repeats=2)
     assert set(choice.candidates) == {"positive", "top2", "top8"}
     assert set(choice.reopen) == SEAM and choice.winner == "positive"
+    # the race: 3 candidates x a quarter of the layer's 80 generations x 16
     assert choice.evaluations == {"sensitivity": 97 * 2, "race": 3 * 20 * 16}
     record = json.loads((tmp_path / "selection.json").read_text())
     assert record["reopen"] == choice.reopen and record["race"] == choice.race
@@ -93,3 +94,31 @@ def test_bad_seam_settings_are_refused(field, value, message):
                       else l for l in spec["layers"]]
     with pytest.raises(CurriculumError, match=message):
         Curriculum.from_dict(spec)
+
+
+def test_seam_auto_in_a_run_chooses_once_and_resumes_bit_identical(tmp_path):
+    from oll.runner import run_curriculum
+
+    cur = Curriculum.from_yaml(os.path.join(ROOT, "configs/curriculum/synthetic.yaml"),
+                               variant="auto")
+    spec = dict(cur.spec)
+    spec["layers"] = [dict(l, generations=g, population=8, scenarios=1,
+                           **({"seam_options": {"sizes": [4], "repeats": 1}}
+                              if l["name"] == "Joint" else {}))
+                      for l, g in zip(spec["layers"], (8, 8, 8))]
+    cur = Curriculum.from_dict(spec)
+
+    def run(d, **kw):
+        return run_curriculum(cur, str(d), seed=1, checkpoint_every=4, progress=False,
+                              tensorboard=False, **kw)
+
+    full = run(tmp_path / "full")
+    choice = json.loads((tmp_path / "full/seams/Joint/selection.json").read_text())
+    assert set(choice["candidates"]) <= {"positive", "top4"}
+    learned = (tmp_path / "full/params/Joint.txt").read_text()
+    assert all(name in learned for name in choice["reopen"])
+    run(tmp_path / "part", stop_after_generations=18)  # inside Joint, after the selection
+    assert (tmp_path / "part/seams/Joint/selection.json").exists()
+    part = run(tmp_path / "part")
+    assert np.array_equal(part.theta, full.theta)
+    assert part.completed == full.completed == ["Sub_A", "Sub_B", "Joint"]

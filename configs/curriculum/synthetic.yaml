@@ -20,3 +20,6 @@ variants:
   seam: {}
   sll: {Joint: {reopen: []}}
   cll: {Joint: {reopen: [a, b]}}
+  # the seam chosen automatically (oll.seams: sensitivity, then a race of candidate masks)
+  # among all of a and b, instead of by the designer
+  auto: {Joint: {seam: auto, reopen: [a, b]}}
