@@ -85,7 +85,7 @@ def with_reopen(curriculum: Curriculum, layer: str, names: Sequence[str],
     lay = curriculum.layers[layer]
     if not lay.open and not names:
         raise CurriculumError(f"layer {layer!r}: a seam of no parameters leaves nothing open")
-    return Curriculum.from_dict(spec)
+    return Curriculum.from_dict(spec, blocks=dict(curriculum.registry.blocks))
 
 
 def sensitivity(curriculum: Curriculum, layer: str, theta: np.ndarray, pool: np.ndarray,

@@ -126,6 +126,8 @@ def run_study(curricula: Mapping[str, Curriculum], layer: str, seeds: Sequence[i
         folder.check_identity(identity)
         ckpt = Checkpointer(os.path.join(run_dir, "checkpoints"), identity)
         try:
+            curricula = _chosen_seams(curricula, layer, theta, run_dir, optimizer,
+                                      checkpoint_every)
             study = _Study(curricula, layer, seeds, theta, optimizer, generations,
                            merge_evaluations)
             return study.run(run_dir, folder, ckpt, identity, checkpoint_every, heldout_seed,
@@ -170,6 +172,23 @@ def _identity(curricula, layer, seeds, generations, optimizer, theta, heldout_se
         "init": _digest(np.asarray(theta, np.float64).tobytes()),
         "heldout_seed": int(heldout_seed),
     }
+
+
+def _chosen_seams(curricula, layer, theta, run_dir, optimizer, checkpoint_every):
+    """Every variant whose layer has ``seam: auto`` with the seam ``oll.seams`` chooses on
+    the study's store (in ``<run_dir>/seams/<variant>``; read back when resuming)."""
+    from oll import seams
+
+    out = {}
+    for v, cur in curricula.items():
+        lay = cur.layers[layer]
+        if lay.seam == "auto":
+            choice = seams.select_seam(cur, layer, theta, os.path.join(run_dir, "seams", v),
+                                       optimizer=optimizer, checkpoint_every=checkpoint_every,
+                                       **seams.options_of(lay))
+            cur = seams.with_reopen(cur, layer, choice.reopen, tag=f"seam:{choice.winner}")
+        out[v] = cur
+    return out
 
 
 def run_label(variant: str, seed: int) -> str:

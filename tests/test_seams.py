@@ -122,3 +122,20 @@ def test_seam_auto_in_a_run_chooses_once_and_resumes_bit_identical(tmp_path):
     part = run(tmp_path / "part")
     assert np.array_equal(part.theta, full.theta)
     assert part.completed == full.completed == ["Sub_A", "Sub_B", "Joint"]
+
+
+def test_a_study_resolves_seam_auto_and_keeps_the_providers_blocks(tmp_path):
+    from oll.params import ParamBlock
+    from oll.study import run_study
+
+    spec = dict(synthetic("auto", joint_gens=8).spec)
+    spec["layers"] = [dict(l, seam_options={"sizes": [2], "repeats": 1})
+                      if l["name"] == "Joint" else l for l in spec["layers"]]
+    real = ParamBlock.uniform("seam", 2, default=0.25, lower=-3, upper=3, scale=0.5)
+    cur = Curriculum.from_dict(spec, blocks={"seam": real})  # a provider's block
+    chosen = seams.with_reopen(cur, "Joint", ["a.p0"])
+    assert chosen.registry.defaults[chosen.registry.index("seam.p0")] == 0.25
+    res = run_study({"auto": cur}, "Joint", [0], str(tmp_path), init_theta=learned_store(cur),
+                    generations=2, checkpoint_every=2)
+    choice = json.loads((tmp_path / "seams/auto/selection.json").read_text())
+    assert res.runs["auto/s0"]["dim"] == 2 + len(choice["reopen"])

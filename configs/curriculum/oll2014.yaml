@@ -112,3 +112,7 @@ variants:
   seam: {}
   sll: {Kick_Fast_Behavior: {reopen: [kick_fast, kick_fast_pos]}}
   cll: {Kick_Fast_Behavior: {reopen: [kick_fast, kick_fast_pos, walk_approach, approach]}}
+  # the seam chosen by oll.seams among everything CLL reopens (sensitivity of the kick
+  # behaviour's fitness to each of the 69 parameters, then a race of the candidate masks)
+  auto: {Kick_Fast_Behavior: {seam: auto,
+                              reopen: [kick_fast, kick_fast_pos, walk_approach, approach]}}
