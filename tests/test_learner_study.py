@@ -76,8 +76,10 @@ def test_bad_study_files_name_the_problem(tmp_path):
         load_spec(str(tmp_path), "x")
 
 
-def test_the_shipped_study_loads():
-    spec = load_spec(os.path.join(ROOT, "configs"), "cherubini_synthetic")
+@pytest.mark.parametrize("name, total", [("cherubini_synthetic", 560),
+                                         ("cherubini_attack", 704)])
+def test_the_shipped_studies_load_with_equal_budgets(name, total):
+    spec = load_spec(os.path.join(ROOT, "configs"), name)
     assert set(spec["learners"]) == {"simple_ga", "nelder_mead", "policy_gradient", "cma_es"}
     assert evaluations(spec["structures"]["layered"]) == \
-        evaluations(spec["structures"]["at_once"])
+        evaluations(spec["structures"]["at_once"]) == total
