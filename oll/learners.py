@@ -15,8 +15,9 @@ from __future__ import annotations
 
 import jax
 import jax.numpy as jnp
-from evosax.algorithms.distribution_based.base import (
-    DistributionBasedAlgorithm, Params as BaseParams, State as BaseState)
+from evosax.algorithms.distribution_based.base import DistributionBasedAlgorithm
+from evosax.algorithms.distribution_based.base import Params as BaseParams
+from evosax.algorithms.distribution_based.base import State as BaseState
 from flax import struct
 
 

@@ -2,12 +2,12 @@
 the study's files and table, and one-line errors for a bad study file."""
 import json
 import os
+from pathlib import Path
 
 import pytest
 
 from oll.config import build_curriculum
-from oll.learner_study import (budgeted, cherubini_budgets, evaluations, load_spec,
-                               run_learner_study)
+from oll.learner_study import budgeted, cherubini_budgets, evaluations, load_spec, run_learner_study
 from oll.study import StudyError
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -71,7 +71,7 @@ def test_bad_study_files_name_the_problem(tmp_path):
         "structures: {a: synthetic}\nlearners: [nope]\nseeds: [0]\n")
     (tmp_path / "curriculum").mkdir()
     (tmp_path / "curriculum" / "synthetic.yaml").write_text(
-        (open(os.path.join(ROOT, "configs/curriculum/synthetic.yaml")).read()))
+        Path(ROOT, "configs/curriculum/synthetic.yaml").read_text())
     with pytest.raises(StudyError, match="learner 'nope'"):
         load_spec(str(tmp_path), "x")
 

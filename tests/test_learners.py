@@ -145,7 +145,7 @@ def test_policy_gradient_steps_eta_epsilons_downhill():
 
 def test_learners_track_the_box_and_refuse_bad_settings():
     problem = box_problem()
-    f = lambda theta, key: (-jnp.sum(theta ** 2), {})  # noqa: E731
+    f = lambda theta, key: (-jnp.sum(theta ** 2), {})
     opt = LayerOptimizer(problem, f, 8, {"strategy": "PolicyGradient",
                                         "params": {"epsilon": 0.05}})
     np.testing.assert_allclose(np.asarray(opt.es_params.ranges), 8.0)
