@@ -152,7 +152,7 @@ def run_curriculum(curriculum: Curriculum, run_dir: str, seed: int = 0,
                    on_layer_done: Callable[[str, dict], None] | None = None,
                    stop_after_generations: int | None = None,
                    select: str = "mean", files: dict | None = None,
-                   agent_card: str = "none") -> RunResult:
+                   agent_card: str = "none", concurrent: bool = False) -> RunResult:
     """Train the curriculum's layers (all, or ``layers`` and nothing else) in order.
 
     ``optimizer`` gives defaults for every layer's optimiser config (a layer's own
@@ -166,6 +166,8 @@ def run_curriculum(curriculum: Curriculum, run_dir: str, seed: int = 0,
     ``agent_card`` (``quick``, ``full`` or ``none``): once every layer of the whole
     curriculum is completed, the task packages' cards of the run (``oll.tasks.write_cards``;
     none for a curriculum without a robot) are written into the run folder.
+    ``concurrent``: learn the independent layers of each stage together in one program
+    (``oll.stage``; the same results, bit for bit on CPU); off, one layer after another.
 
     The run folder is locked for the call (a second process on it fails at once) and nothing
     in it is written before the run's identity has been checked against what it holds.
@@ -193,8 +195,11 @@ def run_curriculum(curriculum: Curriculum, run_dir: str, seed: int = 0,
             total = sum(curriculum.layers[n].budget.generations for n in order)
             log = MetricsLogger(run_dir, start.history, total, progress=progress,
                                 tensorboard=tensorboard)
+            loop = _run_layers
+            if concurrent:
+                from oll.stage import run_stages as loop
             try:
-                end = _run_layers(curriculum, run_dir, ckpt, order, start, seed,
+                end = loop(curriculum, run_dir, ckpt, order, start, seed,
                                   checkpoint_every, optimizer, select, on_layer_done,
                                   stop_after_generations, log.log)
             finally:
@@ -217,7 +222,8 @@ def run_curriculum(curriculum: Curriculum, run_dir: str, seed: int = 0,
 class _Progress:
     """A run between layers: the store, completed layers, their summaries and every layer's
     rows, the checkpointed layer in progress (``pending``: name, step, search digest) and
-    the generations run by this call (``ran``)."""
+    the generations run by this call (``ran``); ``stage`` ({layer: search digest}) when the
+    checkpoint is a concurrent one inside a stage (``oll.stage``)."""
 
     theta: np.ndarray
     completed: tuple = ()
@@ -225,6 +231,7 @@ class _Progress:
     history: dict = dataclasses.field(default_factory=dict)
     pending: tuple | None = None
     ran: int = 0
+    stage: dict | None = None
 
 
 def _restore(ckpt, run_dir, theta, resume) -> _Progress:
@@ -242,7 +249,8 @@ def _restore(ckpt, run_dir, theta, resume) -> _Progress:
     # The store first: a layer resumed mid-way is built on the values learned before it.
     store, _, _ = ckpt.restore(step, {"theta": theta})
     return _Progress(np.asarray(store["theta"], np.float64), completed, dict(meta["results"]),
-                     {k: list(v) for k, v in meta["history"].items()}, pending)
+                     {k: list(v) for k, v in meta["history"].items()}, pending,
+                     stage=meta.get("stage") if pending is not None else None)
 
 
 def _run_layers(curriculum, run_dir, ckpt, order, run: _Progress, seed, checkpoint_every,
@@ -255,6 +263,12 @@ def _run_layers(curriculum, run_dir, ckpt, order, run: _Progress, seed, checkpoi
         left = None if stop_after is None else stop_after - run.ran
         if left is not None and left <= 0:
             break
+        if run.stage is not None:
+            raise CheckpointError(
+                f"checkpoint {run.pending[1]} in {run_dir} was written by a concurrent run "
+                f"inside the stage {sorted(run.stage)}; resume it with concurrent layers on "
+                "(run_curriculum(concurrent=True), concurrent_layers=true); it was left "
+                "untouched")
         cur = _with_chosen_seam(curriculum, name, run.theta, run_dir, optimizer,
                                 checkpoint_every)
         state = _resume_state(cur, run_dir, ckpt, name, run, seed, optimizer)
