@@ -51,6 +51,14 @@ def test_ppo_config_checks_and_brax_step_arithmetic():
     assert kw["num_envs"] == 2048 and "wall_budget_s" not in kw
 
 
+def test_wall_budget_stop_rule():
+    assert not T.over_budget(100.0, 50.0, None, 1, 10)  # no budget
+    assert not T.over_budget(100.0, 50.0, 200.0, 1, 10)  # the next lap fits
+    assert T.over_budget(160.0, 50.0, 200.0, 3, 10)  # it would not
+    assert T.over_budget(250.0, 0.0, 200.0, 1, 10)  # the compile alone overran
+    assert not T.over_budget(500.0, 50.0, 200.0, 10, 10)  # the last evaluation: done anyway
+
+
 def test_overrides_parse_by_field_type():
     c = T.with_overrides(T.PPOConfig(), ["num_envs=8", "learning_rate=1e-3",
                                          "policy_hidden=32,32", "max_grad_norm=none",

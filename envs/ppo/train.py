@@ -188,6 +188,16 @@ def brax_jax_compat():
         del jax.device_put_replicated
 
 
+def over_budget(elapsed: float, lap: float, budget: float | None, n_evals_done: int,
+                num_evals: int) -> bool:
+    """Stop training now? After an evaluation at ``elapsed`` s, when one more epoch and
+    evaluation (``lap`` s, the last such interval; 0 before the first) would end past
+    ``budget``; never at the last evaluation (training is over then) or without a budget."""
+    if budget is None or n_evals_done >= num_evals:
+        return False
+    return elapsed + lap > budget
+
+
 class _Budget(Exception):
     """Raised from progress_fn to stop brax's training loop at the wall-clock cap."""
 
@@ -222,10 +232,9 @@ def train_ppo(env: NaoSprintEnv, cfg: PPOConfig = PPOConfig(),
         if progress_fn is not None:
             progress_fn(int(step), row)
         marks.append(now)
-        if cfg.wall_budget_s is not None and len(curve) < cfg.num_evals:
-            lap = marks[-1] - marks[-2] if len(marks) > 2 else 0.0
-            if now - t0 + lap > cfg.wall_budget_s:
-                raise _Budget
+        lap = marks[-1] - marks[-2] if len(marks) > 2 else 0.0
+        if over_budget(now - t0, lap, cfg.wall_budget_s, len(curve), cfg.num_evals):
+            raise _Budget
 
     stopped = False
     try:
