@@ -442,6 +442,10 @@ def export_latest(curriculum: Curriculum, run_dir: str, seed: int = 0,
         if name in meta["completed"]:
             return {"layer": name, "completed": list(meta["completed"]), "files": [],
                     "note": "no layer in progress: the finished layers' files are in params/"}
+        if meta.get("stage"):  # a concurrent run inside a stage: every unfinished layer
+            from oll.stage import export_stage
+
+            return export_stage(curriculum, run_dir, ckpt, step, meta, seed, optimizer)
         opt, template = layer_search(curriculum, name, theta, seed, optimizer, None)
         store, state, _ = ckpt.restore(step, {"theta": theta}, template)
         theta = np.asarray(store["theta"], np.float64)

@@ -39,6 +39,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import os
 import time
 from collections.abc import Callable, Mapping, Sequence
 
@@ -314,3 +315,40 @@ def _resume_stage(curriculum, run_dir, ckpt, todo, run, seed, optimizer):
                 "(its frozen base, start or seeds differ from the checkpointed ones); the "
                 "checkpoint was left untouched")
     return base, dict(opt["states"])
+
+
+def export_stage(curriculum, run_dir, ckpt, step, meta, seed, optimizer) -> dict:
+    """``oll.runner.export_latest`` of a concurrent checkpoint inside a stage: the search so
+    far of every unfinished layer (``params/<layer>.g<N>.mean.txt``, ``.best.txt``, its
+    curve). Returns the first layer's entry, as for one layer, with ``stage``: every
+    layer's, and ``files``: all of them."""
+    from oll.logging import plot_learning_curve
+    from oll.runner import _in_bounds, _write_candidates, layer_search
+
+    reg = curriculum.registry
+    theta = np.array(reg.defaults, np.float64)
+    names = list(meta["stage"])
+    templates = {n: layer_search(curriculum, n, theta, seed, optimizer, None)[1]
+                 for n in names}
+    _, opt, _ = ckpt.restore(step, {"theta": theta}, {"base": theta, "states": templates})
+    base = np.asarray(opt["base"], np.float64)
+    per, files = {}, []
+    for n in names:
+        state = opt["states"][n]
+        o, _ = layer_search(curriculum, n, base, seed, optimizer, None)
+        gen, H = int(state.generation), curriculum.info[n].H
+        got = _write_candidates(run_dir, curriculum, n, base, {
+            "mean": _in_bounds(reg, H, o.mean_values(state)),
+            "best": _in_bounds(reg, H, state.best_values)}, tag=f".g{gen}",
+            note=f" after {gen} of {curriculum.layers[n].budget.generations} generations")
+        rows = list(meta["history"][n])[:gen]
+        if rows:
+            path = os.path.join(run_dir, "curves", f"{n}.g{gen}.png")
+            plot_learning_curve(rows, path, f"{n} (after {gen} generations)")
+            got.append(path)
+        per[n] = {"generation": gen, "best_fitness": float(state.best_fitness), "files": got}
+        files += got
+    first = per[names[0]]
+    return {"layer": names[0], "generation": first["generation"],
+            "best_fitness": first["best_fitness"], "stage": per,
+            "completed": list(meta["completed"]), "files": files}

@@ -44,6 +44,10 @@ def main(argv=None):
     if a.json:
         print(json.dumps(out))
     else:
+        for name, one in out.get("stage", {}).items():
+            if name != out["layer"]:
+                print(f"{name}: generation {one['generation']}, best candidate fitness "
+                      f"{one['best_fitness']:.4g}")
         if "generation" in out:
             print(f"{out['layer']}: generation {out['generation']}, best candidate fitness "
                   f"{out['best_fitness']:.4g}")

@@ -101,3 +101,21 @@ def test_a_concurrent_checkpoint_is_refused_one_at_a_time(tmp_path):
     with pytest.raises(CheckpointError, match="concurrent"):
         run(small(), tmp_path)
     run(small(), tmp_path, concurrent=True)  # still resumable concurrently
+
+
+def test_export_inside_a_stage(one_by_one, tmp_path):
+    """export_latest of a concurrent checkpoint writes every unfinished layer's search so
+    far: Sub_A after 3 generations as a run of Sub_A alone stopped there exports it."""
+    from oll.runner import export_latest
+
+    run(small(), tmp_path / "con", concurrent=True, stop_after_generations=6)
+    out = export_latest(small(), str(tmp_path / "con"), seed=2)
+    assert out["layer"] == "Sub_A" and sorted(out["stage"]) == ["Sub_A", "Sub_B"]
+    assert all(s["generation"] == 3 for s in out["stage"].values())
+    run(small(), tmp_path / "seq", stop_after_generations=3)
+    alone = export_latest(small(), str(tmp_path / "seq"), seed=2)
+    for kind in ("mean", "best"):
+        f = f"params/Sub_A.g3.{kind}.txt"
+        assert open(tmp_path / "con" / f).read() == open(tmp_path / "seq" / f).read()
+    assert alone["best_fitness"] == out["best_fitness"]
+    assert os.path.isfile(tmp_path / "con" / "params" / "Sub_B.g3.mean.txt")
