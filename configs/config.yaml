@@ -16,6 +16,7 @@ layers: null             # train only these layers (default: all, in dependency 
 seed: 0
 checkpoint_every: 10     # generations per jitted epoch and per checkpoint
 select: mean             # a finished layer stores the search mean (or: best candidate seen)
+concurrent_layers: false # learn the independent layers of a stage together, one program (oll/stage.py)
 resume: true             # continue from the run directory's last checkpoint
 init_params: []          # parameter files applied in order onto the defaults before training
 progress: true
@@ -42,7 +43,8 @@ hydra:
     chdir: false
     config:
       override_dirname:
-        exclude_keys: [progress, tensorboard, checkpoint_every, resume, run_dir, agent_card]
+        exclude_keys: [progress, tensorboard, checkpoint_every, resume, run_dir, agent_card,
+                       concurrent_layers]
   run:
     dir: runs/${oc.select:curriculum.name,unnamed}/${hydra.job.override_dirname}
   sweep:

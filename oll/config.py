@@ -185,6 +185,7 @@ VALUE_CHECKS = {
     "optimizer.std_init": (lambda v: _real(v) and v > 0, "a finite number > 0"),
     "optimizer.bound_penalty": (lambda v: _real(v) and v >= 0, "a finite number >= 0"),
     "resume": (_is_bool, "true or false"),
+    "concurrent_layers": (_is_bool, "true or false"),
     "progress": (_is_bool, "true or false"),
     "tensorboard": (_is_bool, "true or false"),
     "distributed.enabled": (_is_bool, "true or false"),

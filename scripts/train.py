@@ -101,6 +101,7 @@ def train(cfg: DictConfig):
             layers=list(cfg.layers) if cfg.layers else None, init_theta=init,
             resume=cfg.resume, progress=cfg.progress, tensorboard=cfg.tensorboard,
             optimizer=optimizer, select=cfg.select, agent_card=cfg.agent_card,
+            concurrent=cfg.concurrent_layers,
             files={"config_resolved.yaml": OmegaConf.to_yaml(cfg, resolve=True)})
     except (CurriculumError, ParamError, TaskError, CheckpointError, OptimizerError) as e:
         raise SystemExit(f"error: {e}") from e

@@ -127,6 +127,7 @@ TRAIN_CASES = [
     (["task_packages=[]"], ConfigError, "task_packages must be a non-empty list"),
     (["agent_card=yes"], ConfigError, "agent_card must be 'none', 'quick' or 'full'"),
     (["resume=maybe"], ConfigError, "resume must be true or false"),
+    (["concurrent_layers=maybe"], ConfigError, "concurrent_layers must be true or false"),
     (["layers=[Sub_C]"], ConfigError, "layers: unknown layer 'Sub_C'; closest: Sub_B"),
     (["variant=nope"], CurriculumError, "synthetic.yaml: curriculum 'synthetic' has no variant"),
     # curriculum group files
@@ -175,7 +176,8 @@ def test_train_refuses_bad_config(train_script, tmp_path, overrides, cls, fragme
 
 @pytest.mark.parametrize("overrides", [
     [],
-    ["preset=quick", "optimizer=snes", "devices=all", "seed=4294967295", "select=best"],
+    ["preset=quick", "optimizer=snes", "devices=all", "seed=4294967295", "select=best",
+     "concurrent_layers=true"],
     ["curriculum=oll2014", "optimizer=sep_cma_es", "layers=[GetUp_Front_Primitive]"],
     ["+optimizer.std_min=0.01", "+task_options.body_type=2", "variant=sll", "budget.scenarios=3",
      "budget.population=2", "checkpoint_every=1", "init_params=[a.txt]"],
