@@ -1,0 +1,1 @@
+"""Real agents: clients that play a robot on an external simulation server."""

@@ -1,0 +1,261 @@
+"""The RCSSServerMJ client's protocol layer, offline: framing, parsing, effectors, monitor.
+
+The recorded streams in tests/data were captured from rcssservermj 0.2.1 (``--no-render
+--sequential``, one T1 ``(init T1 Rec 1)`` holding the stand pose; see tests/data/README.md).
+"""
+import math
+import os
+import socket
+import threading
+
+import pytest
+
+from envs.agents.rcssmj import (
+    AgentClient,
+    FrameDecoder,
+    JointCommand,
+    ProtocolError,
+    SceneTracker,
+    effector_message,
+    encode,
+    init_message,
+    is_lying,
+    parse_perception,
+    robot_spec,
+    sexp,
+)
+from envs.agents.rcssmj.effectors import beam_message
+from envs.agents.rcssmj.framing import recv_message, send_message
+from envs.agents.rcssmj.policies import load_policy, stand_policy
+from envs.agents.rcssmj.robots import sensor_of
+
+DATA = os.path.join(os.path.dirname(__file__), "data")
+
+
+def _read(name):
+    with open(os.path.join(DATA, name), "rb") as f:
+        return f.read()
+
+
+def _perceptions():
+    return FrameDecoder().feed(_read("rcssmj_T1_perceptions.bin"))
+
+
+# -- framing -----------------------------------------------------------------------------
+def test_framing_round_trip_and_split_packets():
+    msgs = ["(time (now 1.0))", "", "(x ü)", "(" + "a " * 5000 + ")"]
+    stream = b"".join(encode(m) for m in msgs)
+    assert stream[:4] == len(msgs[0]).to_bytes(4, "big")
+    want = [m.encode() for m in msgs]
+    for step in (1, 2, 3, 5, 7, 1000, len(stream)):  # every split, byte by byte included
+        dec, got = FrameDecoder(), []
+        for i in range(0, len(stream), step):
+            got += dec.feed(stream[i:i + step])
+        assert got == want and dec.pending == 0
+
+
+def test_framing_recorded_stream_byte_by_byte():
+    raw = _read("rcssmj_T1_perceptions.bin")
+    dec, got = FrameDecoder(), []
+    for i in range(len(raw)):
+        got += dec.feed(raw[i:i + 1])
+    assert got == _perceptions() and len(got) == 4
+
+
+def test_framing_over_a_socket_pair():
+    a, b = socket.socketpair()
+    try:
+        payload = "(" + "x " * 40000 + ")"
+        t = threading.Thread(target=send_message, args=(a, payload))
+        t.start()
+        assert recv_message(b) == payload.encode()
+        t.join()
+        a.sendall(encode("(ok)")[:3])
+        a.close()
+        with pytest.raises(ConnectionError, match="closed"):
+            recv_message(b)
+    finally:
+        b.close()
+
+
+def test_framing_refuses_absurd_length():
+    with pytest.raises(ProtocolError, match="not a framed stream") as e:
+        FrameDecoder().feed(b"(ini")  # text sent without a prefix
+    assert "\n" not in str(e.value)
+
+
+# -- s-expressions and perceptions -------------------------------------------------------
+def test_sexp_parse():
+    assert sexp.parse("(a 1 (b 2))(c)") == [["a", "1", ["b", "2"]], ["c"]]
+    assert sexp.parse(b"") == []
+
+
+@pytest.mark.parametrize("text,match", [
+    ("(a (b 1)", "never closed"),
+    ("(a))", "unexpected '\\)'"),
+    ("junk (a)", "outside any expression"),
+    (b"(a \xff)", "not UTF-8"),
+])
+def test_sexp_malformed_one_line(text, match):
+    with pytest.raises(ProtocolError, match=match) as e:
+        sexp.parse(text)
+    assert "\n" not in str(e.value)
+
+
+def test_parse_recorded_perception():
+    first, second = (parse_perception(m) for m in _perceptions()[:2])
+    assert first.time == pytest.approx(2.21) and first.game_time == 0.0
+    assert first.play_mode == "BeforeKickOff" and first.team_left == "Rec"
+    assert first.team_right is None and (first.score_left, first.score_right) == (0, 0)
+    assert first.torso_pos == (-3.0, 21.0, 0.673)
+    assert len(first.torso_quat) == 4 and first.up_z == pytest.approx(1.0, abs=1e-3)
+    t1 = robot_spec("T1")
+    assert set(first.joint_pos) == set(t1.sensors.values()) == set(first.joint_vel)
+    assert first.seen is None and second.seen is not None  # vision every 2nd cycle
+    ball = second.seen["B"]
+    assert ball.distance == pytest.approx(21.11, abs=0.05)
+    assert abs(ball.azimuth) < math.radians(60)  # the camera's cone, now in rad
+    assert first.unknown == () and not is_lying(first)
+    # units: the wire's degrees come back as radians
+    raw = _perceptions()[3].decode()
+    deg = float(raw.split("(n q_llj4)(ax ")[1].split(")")[0])
+    assert parse_perception(raw).joint_pos["q_llj4"] == pytest.approx(math.radians(deg))
+    angles = t1.joint_angles(parse_perception(raw))
+    assert angles["lle4"] == pytest.approx(math.radians(deg))
+
+
+def test_parse_seen_players_and_lying():
+    msg = ("(time (now 3.5))(quat (n torso_quat) (q 0.7071 0 0.7071 0))"
+           "(pos (n torso_pos) (p 1 2 0.14))"
+           "(See (B (pol 2.0 10 -5))(P (team Opp)(id 7)(head (pol 3 20 1))(lfoot (pol 3.1 21 -9))))"
+           "(MIC hear_a (30 aGk=))(NEW (x 1))")
+    p = parse_perception(msg)
+    assert p.seen["B"].azimuth == pytest.approx(math.radians(10))
+    (pl,) = p.players
+    assert (pl.team, pl.unum) == ("Opp", 7) and set(pl.parts) == {"head", "lfoot"}
+    assert p.heard and p.unknown == ("NEW",)  # unknown tags are kept, not fatal
+    assert p.up_z == pytest.approx(0.0, abs=1e-3) and is_lying(p)
+
+
+@pytest.mark.parametrize("msg,match", [
+    ("", "empty perception"),
+    ("(GS (t 0)(pm PlayOn))", "without \\(time"),
+    ("(time (now abc))", "not a number"),
+    ("(time (now 1))(pos (n torso_pos) (p 1 2))", "expected 3 numbers"),
+    ("(time (now 1))(HJ (ax 1)(vx 0))", "\\(n <name>\\) missing"),
+    ("(time (now 1))(quat (n q) (q 1 0 0 nan))", "non-finite"),
+    ("(time (now 1))(GS (sl x))", "not an integer"),
+    ("(error)", "failed to encode"),
+    ("(time (now 1)", "never closed"),
+])
+def test_malformed_perceptions_one_line(msg, match):
+    with pytest.raises(ProtocolError, match=match) as e:
+        parse_perception(msg)
+    assert "\n" not in str(e.value)
+
+
+# -- effectors ---------------------------------------------------------------------------
+def test_effector_message_units_and_order():
+    t1 = robot_spec("T1")
+    cmds = {a: JointCommand(0.0, 1.0, 0.1) for a in t1.actuators}
+    cmds["lle4"] = JointCommand(math.pi / 2, 200.0, 5.0, dq=math.radians(-30), tau=1.5)
+    msg = effector_message(cmds, t1.actuators)
+    exprs = sexp.parse(msg)
+    assert [e[0] for e in exprs] == list(t1.actuators) and len(exprs) == 23
+    assert ["lle4", "90", "-30", "200", "5", "1.5"] in exprs
+    assert all(len(e) == 6 for e in exprs)
+
+
+def test_effector_validation():
+    t1 = robot_spec("T1")
+    ok = {a: JointCommand(0.0, 1.0, 0.1) for a in t1.actuators}
+    with pytest.raises(ValueError, match="unknown actuator 'lle7'.*closest: lle") as e:
+        effector_message({**ok, "lle7": JointCommand(0, 1, 0)}, t1.actuators)
+    assert "\n" not in str(e.value)
+    with pytest.raises(ValueError, match="unknown actuator 'te1'"):  # T1 only, not K1
+        effector_message({"te1": JointCommand(0, 1, 0)}, robot_spec("K1").actuators,
+                         require_all=False)
+    with pytest.raises(ValueError, match="no command for actuators he1"):
+        effector_message({a: c for a, c in ok.items() if a != "he1"}, t1.actuators)
+    with pytest.raises(ValueError, match="lae1: q=nan"):
+        effector_message({**ok, "lae1": JointCommand(float("nan"), 1, 0)}, t1.actuators)
+    with pytest.raises(ValueError, match="gains must be >= 0"):
+        effector_message({**ok, "lae1": JointCommand(0, -1, 0)}, t1.actuators)
+
+
+def test_init_and_beam_messages():
+    assert init_message("T1", "oll", 3) == "(init T1 oll 3)"
+    for bad in [("T1", "two words", 1), ("T1", "a)", 1), ("T1", "oll", 0), ("T1", "oll", 1.5)]:
+        with pytest.raises(ValueError):
+            init_message(*bad)
+    assert beam_message(-3.0, 1.0, math.pi / 2) == "(beam -3 1 90)"
+
+
+def test_robot_tables():
+    t1, k1 = robot_spec("T1"), robot_spec("K1")
+    assert len(t1.actuators) == 23 and len(k1.actuators) == 22
+    assert sensor_of("lle4") == "q_llj4" and sensor_of("he1") == "q_hj1" and t1.sensors["te1"] == "q_tj1"
+    assert all(abs(t1.stand[a]) < 1.6 for a in t1.actuators)
+    with pytest.raises(ValueError, match="unknown robot 'NAO'"):
+        robot_spec("NAO")
+
+
+def test_client_fills_full_set_and_refuses_unknown_names():
+    t1 = robot_spec("T1")
+    c = AgentClient(t1, port=1)  # never connected
+    full = c.commands({"lle4": 0.5})
+    assert list(full) == list(t1.actuators)
+    assert full["lle4"].q == 0.5 and full["he1"].q == t1.stand["he1"]
+    assert full["lle4"].kp == t1.kp["lle4"]
+    with pytest.raises(ValueError, match="unknown actuator 'knee'"):
+        c.commands({"knee": 0.1})
+    with pytest.raises(ValueError, match="team name"):
+        AgentClient(t1, team="has space")
+
+
+def test_load_policy_default_and_missing_dir(tmp_path):
+    t1 = robot_spec("T1")
+    pol = load_policy(t1, str(tmp_path))  # no T1_stand.txt: the built-in stand
+    assert pol.source.startswith("built-in") and pol(None) == stand_policy(t1).commands
+    with pytest.raises(FileNotFoundError, match="not a directory"):
+        load_policy(t1, str(tmp_path / "nope"))
+
+
+def test_load_policy_from_param_file(tmp_path):
+    pytest.importorskip("jax")  # oll.params (the one reader of the format) imports jax
+    from oll.params import ParamError
+
+    t1 = robot_spec("T1")
+    (tmp_path / "T1_stand.txt").write_text("lle4\t0.5\nkp.lle4\t150\n")
+    pol = load_policy(t1, str(tmp_path))
+    assert pol.commands["lle4"] == JointCommand(0.5, 150.0, t1.kd["lle4"])
+    (tmp_path / "T1_stand.txt").write_text("knee\t0.5\n")
+    with pytest.raises(ParamError, match="knee"):
+        load_policy(t1, str(tmp_path))
+
+
+# -- monitor stream ----------------------------------------------------------------------
+def test_scene_tracker_recorded_stream():
+    msgs = FrameDecoder().feed(_read("rcssmj_monitor.bin"))
+    tr = SceneTracker()
+    balls = []
+    for m in msgs:
+        tr.feed(m)
+        balls.append(tr.state.ball.pos)
+    st = tr.state
+    assert st.full_graphs == 1 and st.messages == len(msgs) == 17
+    assert st.play_mode == "BeforeKickOff" and st.time == pytest.approx(2.88)
+    assert balls[0] == pytest.approx((0.0, 0.0, 0.11), abs=0.01)  # kick-off spot
+    assert balls[-1] == pytest.approx((1.0, 2.0, 0.11), abs=0.01)  # after (ball (pos 1 2 0.11))
+    body = st.agents[("Rec", 1)]
+    assert body.pos[2] > 0.6 and body.up_z > 0.99  # the T1 standing, as in its perceptions
+
+
+@pytest.mark.parametrize("msg,match", [
+    ("(hello)", "not an RSMP message"),
+    ("((RSMP 1 0)((sg 1 0)half(nd)))", "neither full nor diff"),
+    ("((RSMP 1 0)((sg 1 0)full(nd TRF(SLT 1 2)(nd DSC(ball)(nd TRF(SLT 1 2 3))))))", "SLT with 3"),
+])
+def test_scene_tracker_malformed(msg, match):
+    with pytest.raises(ProtocolError, match=match):
+        SceneTracker().feed(msg)
