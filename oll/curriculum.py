@@ -379,68 +379,11 @@ class Curriculum:
 
 
 # -- figure ----------------------------------------------------------------------------------
-PARADIGM_COLOURS = {"CILB": "#f4a261", "PCLL": "#8fd694", "PLLR": "#f6e27f", "CLL": "#9ecae1",
-                    "SLL": "#e0e0e0"}
-
-
 def draw(curriculum: Curriculum, path: str):
-    """Draw layers as boxes (parameter counts), arrows for frozen / reopened / seeded values.
+    """Draw the curriculum like the article's Figure 3 to ``path`` (see ``oll.figure``)."""
+    from oll.figure import draw as draw_figure
 
-    Solid black: frozen learned values used by the task; dashed red: reopened (relearned)
-    parameters; dotted blue: seeds. Boxes are coloured by paradigm (CILB orange, PCLL green,
-    PLLR yellow, as in the article's Figure 3; split when a layer has several labels).
-    """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    from matplotlib.patches import FancyArrowPatch, Rectangle
-
-    stages = curriculum.stages()
-    width = max(len(s) for s in stages)
-    fig, ax = plt.subplots(figsize=(2.6 * width + 1, 1.6 * len(stages) + 1))
-    pos, bw, bh = {}, 2.2, 0.8
-    for r, stage in enumerate(stages):
-        for c, n in enumerate(stage):
-            pos[n] = (c * 2.6 + (width - len(stage)) * 1.3, -r * 1.6)
-    for n, (x, y) in pos.items():
-        info = curriculum.info[n]
-        labels = [p for p in info.paradigms if p != "SLL"] or ["SLL"]
-        for k, lab in enumerate(labels):
-            ax.add_patch(Rectangle((x + k * bw / len(labels), y), bw / len(labels), bh,
-                                   color=PARADIGM_COLOURS[lab], lw=0))
-        ax.add_patch(Rectangle((x, y), bw, bh, fill=False, lw=1))
-        ax.text(x + bw / 2, y + bh / 2, f"{n}\n({info.H.size})", ha="center", va="center",
-                fontsize=7)
-
-    def arrow(a, b, count, style, colour):
-        (xa, ya), (xb, yb) = pos[a], pos[b]
-        p = FancyArrowPatch((xa + bw / 2, ya), (xb + bw / 2, yb + bh), arrowstyle="-|>",
-                            mutation_scale=8, linestyle=style, color=colour, lw=1,
-                            connectionstyle="arc3,rad=0.08")
-        ax.add_patch(p)
-        ax.text((xa + xb) / 2 + bw / 2, (ya + yb + bh) / 2, str(count), fontsize=6,
-                color=colour)
-
-    reg = curriculum.registry
-    for n in curriculum.order:
-        info = curriculum.info[n]
-        for u in info.layer.uses:
-            arrow(u, n, curriculum.info[u].H.size, "-", "black")
-        for src, idx in info.reopens_from.items():
-            arrow(src, n, len(idx), "--", "red")
-        for src, seed in info.seeds_from:
-            arrow(src, n, reg.blocks[seed.src].size, ":", "blue")
-    handles = [Rectangle((0, 0), 1, 1, color=c) for c in PARADIGM_COLOURS.values()]
-    ax.legend(handles, list(PARADIGM_COLOURS), loc="lower right", fontsize=7, frameon=False)
-    ax.set_xlim(-0.3, 2.6 * width)
-    ax.set_ylim(-1.6 * len(stages) + 0.6, 1.2)
-    ax.set_axis_off()
-    ax.set_title(f"{curriculum.name}: {len(curriculum.layers)} layers, "
-                 f"{curriculum.total_trials:,} trials", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
+    draw_figure(curriculum, path)
 
 
 def main(argv=None):

@@ -84,6 +84,52 @@ def test_oll2014_parallel_layers_and_figure(tmp_path):
     assert path.stat().st_size > 10_000
 
 
+@pytest.mark.parametrize("path", [OLL2014, "configs/curriculum/synthetic.yaml"])
+def test_figure3_is_readable(path):
+    """No two texts of the drawing overlap, none sits on a layer box other than its own
+    label, no edge runs across a box it does not join, and the legend names every kind of
+    edge the curriculum has (the old drawing had 18 overlapping texts on oll2014)."""
+    import numpy as np
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.legend import Legend
+    from matplotlib.path import Path
+    from matplotlib.text import Text
+
+    from oll.figure import EDGE_STYLES, edge_list, figure, layout
+
+    cur = Curriculum.from_yaml(path)
+    lay = layout(cur)
+    fig = figure(cur, lay)
+    canvas = FigureCanvasAgg(fig)
+    canvas.draw()  # lays the legends out
+    renderer = canvas.get_renderer()
+    texts = [t for t in fig.findobj(Text) if t.get_visible() and t.get_text().strip()]
+    ext = [t.get_window_extent(renderer) for t in texts]
+    clash = [(texts[i].get_text(), texts[j].get_text()) for i in range(len(texts))
+             for j in range(i) if ext[i].overlaps(ext[j])]
+    assert not clash
+    assert all(fig.bbox.x0 <= e.x0 and e.x1 <= fig.bbox.x1 and fig.bbox.y0 <= e.y0
+               and e.y1 <= fig.bbox.y1 for e in ext)
+    ax = fig.axes[0]
+    for n, (x0, y0, w, h) in lay.boxes.items():
+        box = ax.transData.transform([(x0, y0), (x0 + w, y0 + h)])
+        on = [t.get_text() for t, e in zip(texts, ext) if t.get_text() != lay.labels[n]
+              and e.x0 < box[1, 0] and box[0, 0] < e.x1 and e.y0 < box[1, 1] and box[0, 1] < e.y1]
+        assert not on, (n, on)
+    assert {(s, t, k) for s, t, k, _ in edge_list(cur)} == {e[:3] for e in lay.edges}
+    for s, t, kind, _, verts, codes in lay.edges:
+        pts = np.concatenate([seg(np.linspace(0, 1, 40))
+                              for seg, _ in Path(verts, codes).iter_bezier()])
+        for n, (x0, y0, w, h) in lay.boxes.items():
+            inside = ((pts[:, 0] > x0) & (pts[:, 0] < x0 + w) & (pts[:, 1] > y0)
+                      & (pts[:, 1] < y0 + h))
+            assert n in (s, t) or not inside.any(), f"{kind} {s} -> {t} crosses {n}"
+    legend = {t.get_text() for lg in fig.findobj(Legend) for t in lg.get_texts()}
+    kinds = {k for _, _, k, _ in edge_list(cur)}
+    assert kinds >= ({"uses", "reopen", "seed"} if path == OLL2014 else {"uses", "reopen"})
+    assert {EDGE_STYLES[k][0] for k in kinds} <= legend
+
+
 @pytest.mark.parametrize("joint, want", [
     ({"open": ["c"], "uses": ["A", "B"]}, ["SLL"]),
     ({"open": ["c"], "reopen": ["a", "b"]}, ["CLL", "CILB"]),
