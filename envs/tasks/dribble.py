@@ -9,6 +9,10 @@ then walk through it). The set being learned (the positioning slot) is used with
 the ball while lining up; Walk_GoToTarget and Walk_Sprint elsewhere; the learned getups after
 a fall.
 
+Measured (``envs.tasks.measure.dribble``, the one definition): the ball's gain toward the
+goal and Leottau et al.'s dribbling indices (``speed_forward``, ``pct_speed_max``,
+``pct_fault``, ``leottau_F``; the robot's pose is recorded for the fault state).
+
 Fitness: the distance the ball gained toward the goal's centre (m), minus ``fall_penalty``
 (1) if the robot fell. The article gives no value for this penalty; 1 is Walk_ApproachToKick's
 fall penalty: a 15 s dribble gains 1-3 m, so goToTarget's 5 would drown the distance term
@@ -22,10 +26,10 @@ import math
 
 import jax.numpy as jnp
 
-from envs import field
+from envs import behaviors, field
 from envs.nao.obs import fallen
 from envs.rollout import CYCLE
-from envs.tasks import walking
+from envs.tasks import measure, walking
 from oll import tasks
 
 FAILURE = 0.0
@@ -75,17 +79,17 @@ def build_dribble(curriculum, layer, cfg: DribbleConfig):
 
     def score(rec):
         ball, down = rec["ball"], rec["fallen"]
-        b0 = ball[settle - 1] if settle > 0 else ball[0]
-        gain = jnp.linalg.norm(b0 - goal) - jnp.linalg.norm(ball[-1] - goal)
+        met = measure.dribble(rec, goal, settle)
         fell = jnp.any(down[settle:])
-        f = gain - cfg.fall_penalty * fell
+        f = met["ball_to_goal"] - cfg.fall_penalty * fell
         moved = jnp.sum(jnp.linalg.norm(jnp.diff(ball[settle - 1:], axis=0), axis=-1))
-        return f, {"ball_to_goal": gain, "fell": fell.astype(jnp.float32),
+        return f, {**met, "fell": fell.astype(jnp.float32),
                    "ball_path": moved, "falls": jnp.sum(
                        down[settle:] & ~down[settle - 1:-1]).astype(jnp.float32)}
 
     def record(s):
-        return {"ball": s.obs.ball_pos[:2], "fallen": fallen(s.obs)}
+        return {"ball": s.obs.ball_pos[:2], "fallen": fallen(s.obs),
+                "pose": behaviors.pose_from_obs(s.obs)}
 
     evaluate = parts.ball_evaluator(sample_start, make_agent, record, score, n_cycles, n)
 

@@ -16,11 +16,28 @@ key            shape     meaning
 ``ball_gap``   (T,)      m between the ball's surface and the nearest robot collider,
                          negative when they overlap (``envs.tasks.common.BallGap``)
 ``ball_gaps``  (T, R)    the same per robot, in a world of R robots (the kickoff)
+``pose``       (T, 3)    the robot's torso x, y (m) and heading (rad): dribbling
 =============  ========  =====================================================================
 
 Entry points: :func:`kick` (``rec, ball0, skill_start``), :func:`kickoff` (two robots:
-``rec, ball0, touch_start, kick_start``) and :func:`getup` (``rec, start, window``); the
+``rec, ball0, touch_start, kick_start``), :func:`getup` (``rec, start, window``) and
+:func:`dribble` (``rec, goal, start``: the ball's gain and Leottau et al.'s indices); the
 fitness functions of ``envs.tasks.fitness`` read their dicts.
+
+Dribbling (Leottau, Ruiz-del-Solar, MacAlpine, Stone; ``../shared/papers/002``, Section
+5.1), over the cycles from ``start`` (the end of the settle time) to the trial's end:
+- ``speed_forward``: S_Favg, the ball's gain toward the goal's centre per second of
+  dribbling (m/s; the paper's "average dribbling forward speed", measured on the ball);
+- ``pct_speed_max``: %S_Fmax = 100 S_Favg / ``DRIBBLE_SPEED_MAX``, clipped to [0, 100];
+  S_Fmax is a fixed constant, the hand-tuned default walk set's measured full-speed
+  forward speed (type 0, 0.374 m/s: docs/walk.md "Measured speeds"), the paper's
+  v_x,max adapted (its robot's maximum forward speed);
+- ``pct_fault``: %T_FS, the percentage of cycles in the fault state, the paper's
+  rho > rho_th or |gamma| > gamma_th or |phi| > phi_th with rho the robot-ball distance
+  (torso to ball centre, horizontal), gamma the ball's bearing from the robot's heading and
+  phi the angle between the robot-to-ball and ball-to-goal directions; thresholds the
+  paper's 0.5 m, 15 and 15 degrees (``FAULT_DIST``, ``FAULT_ANGLE``);
+- ``leottau_F``: F = (100 - %S_Fmax + %T_FS) / 2, 0 the best, 100 the worst.
 
 Kicks. Touches are counted from the ball gap with hysteresis: a touch starts when the gap
 falls below ``TOUCH_GAP`` after it had been above ``RELEASE_GAP`` (one contact that flickers
@@ -35,6 +52,8 @@ x = +-15 m) stops there: the trajectory is held at its first crossing, so distan
 the goal line.
 """
 from __future__ import annotations
+
+import math
 
 import jax
 import jax.numpy as jnp
@@ -52,6 +71,9 @@ BACKWARD_LIMIT = -0.25  # m: ball ending this far behind its start is a failure 
 OPPONENT_HEIGHT = 0.5  # m: "in the air above opponents" (a standing Nao is about 0.6 m)
 GOAL_HEIGHT = field.GOAL_HEIGHT
 GETUP_WINDOW = 4.0  # s scored after the fall (Appendix A)
+DRIBBLE_SPEED_MAX = 0.374  # m/s: S_Fmax, the hand-tuned default set's full forward speed
+FAULT_DIST = 0.5  # m: rho_th (Leottau et al. 5.1)
+FAULT_ANGLE = math.radians(15.0)  # rad: gamma_th = phi_th
 _EPS = 1e-6
 
 
@@ -249,3 +271,46 @@ def kickoff(rec, ball0, touch_start, kick_start, radius=field.BALL_RADIUS):
             "kicker_first_contact": first_kicker, "touches_before_kicker": n_touch,
             "touch_contact_at_start": pre,
             "toucher_fell": jnp.any(jnp.asarray(rec["fallen"])[:, 0])}
+
+
+def _wrap(a):
+    return jnp.arctan2(jnp.sin(a), jnp.cos(a))
+
+
+def fault_state(pose, ball, goal, dist=FAULT_DIST, angle=FAULT_ANGLE):
+    """(T,) bool: Leottau et al.'s fault state (ball not in possession) per cycle, from the
+    robot's ``pose`` (T, 3: x, y, heading), the ``ball`` (T, 2+) and the ``goal`` (2,):
+    rho > ``dist`` or |gamma| > ``angle`` or |phi| > ``angle`` (module docstring)."""
+    pose, ball = jnp.asarray(pose), jnp.asarray(ball)[:, :2]
+    goal = jnp.asarray(goal)
+    to_ball = ball - pose[:, :2]
+    rho = jnp.linalg.norm(to_ball, axis=-1)
+    bearing = jnp.arctan2(to_ball[:, 1], to_ball[:, 0])
+    gamma = _wrap(bearing - pose[:, 2])
+    to_goal = goal[None] - ball
+    phi = _wrap(jnp.arctan2(to_goal[:, 1], to_goal[:, 0]) - bearing)
+    return (rho > dist) | (jnp.abs(gamma) > angle) | (jnp.abs(phi) > angle)
+
+
+def leottau_fitness(pct_speed_max, pct_fault):
+    """Leottau et al.'s global fitness F = (100 - %S_Fmax + %T_FS) / 2 (lower is better)."""
+    return 0.5 * (100.0 - pct_speed_max + pct_fault)
+
+
+def dribble(rec, goal, start: int, speed_max=DRIBBLE_SPEED_MAX):
+    """Measurements of a dribble trial whose dribbling began after cycle ``start`` (the
+    settle cycles): the ball's gain toward ``goal`` (m) from the ball at the end of cycle
+    ``start - 1`` (its first entry if ``start`` is 0) to the last, and Leottau et al.'s
+    indices over cycles ``start``..T-1 (module docstring). ``rec`` needs ``ball`` and
+    ``pose``."""
+    ball = jnp.asarray(rec["ball"])[:, :2]
+    goal = jnp.asarray(goal, ball.dtype)
+    b0 = ball[start - 1] if start > 0 else ball[0]
+    gain = jnp.linalg.norm(b0 - goal) - jnp.linalg.norm(ball[-1] - goal)
+    seconds = (ball.shape[0] - start) * CYCLE
+    speed = gain / seconds
+    pct_speed = 100.0 * jnp.clip(speed / speed_max, 0.0, 1.0)
+    fault = fault_state(jnp.asarray(rec["pose"])[start:], ball[start:], goal)
+    pct_fault = 100.0 * jnp.mean(fault.astype(jnp.float32))
+    return {"ball_to_goal": gain, "speed_forward": speed, "pct_speed_max": pct_speed,
+            "pct_fault": pct_fault, "leottau_F": leottau_fitness(pct_speed, pct_fault)}
