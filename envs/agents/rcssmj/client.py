@@ -56,7 +56,11 @@ class AgentClient:
 
     # -- connection -------------------------------------------------------------------
     def connect(self) -> AgentClient:
-        self.sock = socket.create_connection((self.host, self.port), timeout=self.timeout)
+        try:
+            self.sock = socket.create_connection((self.host, self.port), timeout=self.timeout)
+        except OSError as e:
+            raise ConnectionError(f"cannot connect to the agent port {self.host}:{self.port} "
+                                  f"({e.strerror or e}): is rcssservermj running?") from None
         self.sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
         send_message(self.sock, self._init)
         return self
