@@ -139,7 +139,7 @@ class Curriculum:
                 if lname not in names:
                     raise CurriculumError(f"variant {variant!r}: unknown layer {lname!r}")
                 bad = set(fields) - {"open", "reopen", "uses", "seeds", "after", "seam",
-                                     "seam_options"}
+                                     "seam_options", "fresh"}
                 if bad:
                     raise CurriculumError(f"variant {variant!r}: cannot change {sorted(bad)}")
             d["layers"] = [dict(x, **dict(changes.get(x.get("name")) or {})) for x in d["layers"]]
@@ -203,6 +203,8 @@ class Curriculum:
         for n, l in self.layers.items():
             if l.seam is not None:
                 options.setdefault(n, {}).update(seam=l.seam, seam_options=dict(l.seam_options))
+            if l.fresh:
+                options.setdefault(n, {}).update(fresh=list(l.fresh))
         if options:
             spec["options"] = options
         payload = json.dumps(spec, sort_keys=True, default=str)
@@ -285,6 +287,11 @@ class Curriculum:
                     raise CurriculumError(
                         f"layer {n!r}: opens {reg.names[i]}, already learned by "
                         f"{sorted(prior)}; list it under 'reopen' instead")
+        for n, l in L.items():  # fresh starts are of parameters the layer searches
+            outside = self._sel(l, l.fresh, "fresh") - opened[n] - reopened[n]
+            if outside:
+                raise CurriculumError(f"layer {n!r}: fresh {reg.names[min(outside)]} is not "
+                                      "searched by the layer (not in open or reopen)")
         for n in L:  # a reopened parameter must have been learned before, not after
             for src in reopen_src[n]:
                 if src not in anc[n]:

@@ -48,7 +48,7 @@ class Budget:
 
 _LAYER_FIELDS = {"name", "id", "task", "open", "reopen", "seeds", "uses", "after",
                  "generations", "population", "scenarios", "optimizer", "description",
-                 "task_options", "seam", "seam_options"}
+                 "task_options", "seam", "seam_options", "fresh"}
 # What ``seam_options`` may set (``oll.seams.select_seam``'s keywords).
 SEAM_OPTIONS = {"sizes", "generations", "seeds", "delta", "repeats", "tolerance"}
 
@@ -73,6 +73,10 @@ class Layer:
     # parameters) to reopen, by measured sensitivity and a race (``oll.seams``).
     seam: str | None = None
     seam_options: Mapping[str, Any] = dataclasses.field(default_factory=dict)
+    # parameters (of ``open`` / ``reopen``) the search starts from their registry defaults
+    # instead of the store's learned values, after ``seeds``: learning them from scratch,
+    # with no transfer from the layers that learned them (Leottau et al.'s baseline)
+    fresh: tuple = ()
 
     @property
     def selection(self) -> tuple:
@@ -149,7 +153,7 @@ class Layer:
             optimizer=dict(d.get("optimizer") or {}), id=str(d.get("id", "")),
             description=str(d.get("description", "")),
             task_options=dict(d.get("task_options") or {}),
-            seam=seam, seam_options=dict(seam_options),
+            seam=seam, seam_options=dict(seam_options), fresh=tup("fresh"),
         )
 
 

@@ -72,7 +72,9 @@ class LayerResult:
 
 
 def apply_seeds(curriculum: Curriculum, layer_name: str, theta: np.ndarray) -> np.ndarray:
-    """Copy learned values of each seed's source block into its destination (by name)."""
+    """Copy learned values of each seed's source block into its destination (by name), then
+    reset the layer's ``fresh`` parameters to their registry defaults (learned from scratch).
+    """
     reg = curriculum.registry
     theta = theta.copy()
     for _, seed in curriculum.info[layer_name].seeds_from:
@@ -82,6 +84,10 @@ def apply_seeds(curriculum: Curriculum, layer_name: str, theta: np.ndarray) -> n
                 v = theta[reg.index(f"{seed.src}.{pname}")]
                 i = reg.index(f"{seed.dst}.{pname}")
                 theta[i] = np.clip(v, reg.lower[i], reg.upper[i])
+    fresh = curriculum.layers[layer_name].fresh
+    if fresh:
+        idx = reg.indices(list(fresh))
+        theta[idx] = np.asarray(reg.defaults, np.float64)[idx]
     return theta
 
 

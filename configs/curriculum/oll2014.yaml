@@ -116,3 +116,25 @@ variants:
   # behaviour's fitness to each of the 69 parameters, then a race of the candidate masks)
   auto: {Kick_Fast_Behavior: {seam: auto,
                               reopen: [kick_fast, kick_fast_pos, walk_approach, approach]}}
+  # Leottau et al.'s study (../shared/papers/002: SLL / PCLL / CLL / from scratch on ball
+  # dribbling) on Walk_PositionToDribble, for `python scripts/study.py --config-name leottau`.
+  # The earlier layer is Walk_GoToTarget (go-to-target, the paper's first layer): its set
+  # walk_goto walks the robot to the ball and, once lined up, through it (the pushing);
+  # the layer's new set walk_dribble (seeded from walk_goto) lines the robot up behind the
+  # ball. Walk_Sprint and the getups stay frozen in every variant.
+  # leottau_sll: walk_goto frozen, walk_dribble learned (the layer as declared above; 27).
+  leottau_sll: {}
+  # leottau_pcll: the new set plus only the forward-speed part of walk_goto reopened (step
+  # length, phase length, forward offsets: how fast it pushes; the paper's PCLL reopened
+  # only how the distance drives v_x); 27 + 4.
+  leottau_pcll: {Walk_PositionToDribble: {reopen: [walk_goto.max_step_size_x,
+                                                   walk_goto.phase_length, walk_goto.fwd_offset,
+                                                   walk_goto.fwd_offset_factor]}}
+  # leottau_cll: the new set and all 26 learned walk_goto parameters together; 27 + 26.
+  leottau_cll: {Walk_PositionToDribble: {reopen: ["walk_goto[0:2]", "walk_goto[3:]"]}}
+  # leottau_scratch: CLL's mask without transfer: no seed, and walk_goto and walk_dribble
+  # start from the registry defaults (the hand-tuned sets, before any layer learned them)
+  # instead of Walk_GoToTarget's learned values; 27 + 26.
+  leottau_scratch: {Walk_PositionToDribble: {reopen: ["walk_goto[0:2]", "walk_goto[3:]"],
+                                             seeds: [], fresh: [walk_dribble, "walk_goto[0:2]",
+                                                                "walk_goto[3:]"]}}
