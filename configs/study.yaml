@@ -25,6 +25,7 @@ progress: true
 task_options: {}
 task_packages: [oll.synthetic, envs.tasks]   # imported to find the layers' tasks
 devices: 1
+tradeoff: null           # {metric, threshold, lower_is_better, indices}: oll.tradeoff at the end
 budget:                  # override every layer's budget (null keeps the curriculum's)
   generations: null
   population: null

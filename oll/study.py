@@ -19,7 +19,8 @@ ends: the same key derivation, the same ask/tell code (``LayerOptimizer.propose`
 
 The study folder is resumable like a training run (one orbax checkpoint of all runs every
 ``checkpoint_every`` generations, identity-checked, folder-locked) and ends with:
-``results.json`` (per run: best, stored mean's held-out fitness, summary; per variant:
+``results.json`` (per run: best, stored mean's held-out fitness and task metrics, summary;
+per variant:
 mean and standard error over seeds), ``study.md`` (that table), ``metrics.jsonl`` (one row
 per run and generation, with ``variant`` and ``seed``), ``params/<variant>.s<seed>.txt``
 and ``curves/study.png`` (mean +- standard error over seeds per generation, as the
@@ -276,19 +277,24 @@ class _Study:
         return run_steps(self.step_fn(states), states, n)
 
     def heldout(self, values_by_arm, seed):
-        """Fitness of one parameter vector per run on scenarios from ``seed``, batched."""
+        """Fitness of one parameter vector per run on scenarios from ``seed``, batched, and
+        the task's metrics of each (``[arm][run] -> {name: value}``)."""
         key = jax.random.PRNGKey(seed)
-        out = [None] * len(self.arms)
+        out, out_met = [None] * len(self.arms), [None] * len(self.arms)
         for g, evaluate in enumerate(self.evaluators):
             members = [i for i, arm in enumerate(self.arms) if arm.group == g]
             theta = np.concatenate([np.stack([_full(self.arms[i].opt.problem, v)
                                               for v in values_by_arm[i]]) for i in members])
-            fit, _ = jax.jit(jax.vmap(evaluate, in_axes=(0, None)))(
+            fit, met = jax.jit(jax.vmap(evaluate, in_axes=(0, None)))(
                 jnp.asarray(theta, jnp.float32), key)
             fit = np.asarray(fit, np.float64).reshape(len(members), -1)
-            for i, f in zip(members, fit):
+            met = {k: np.asarray(v, np.float64).reshape(len(members), -1)
+                   for k, v in jax.device_get(met).items()}
+            for r, (i, f) in enumerate(zip(members, fit)):
                 out[i] = f
-        return out
+                out_met[i] = [{k: float(v[r, j]) for k, v in met.items()}
+                              for j in range(f.size)]
+        return out, out_met
 
     # -- host loop -----------------------------------------------------------------------------
     def run(self, run_dir, folder, ckpt, identity, checkpoint_every, heldout_seed,
@@ -347,7 +353,7 @@ class _Study:
             per = [jax.device_get(x) for x in st]
             means.append([_in_bounds(reg, H, arm.opt.mean_values(s)) for s in per])
             bests.append([_in_bounds(reg, H, s.best_values) for s in per])
-        held = self.heldout(means, heldout_seed)
+        held, held_metrics = self.heldout(means, heldout_seed)
         runs, variants = {}, {}
         for a, arm in enumerate(self.arms):
             for r, seed in enumerate(self.seeds):
@@ -358,6 +364,7 @@ class _Study:
                     "population": arm.opt.population, "generations": len(rows),
                     "best_so_far": rows[-1]["best_so_far"], "final_mean": rows[-1]["mean"],
                     "heldout_mean": float(held[a][r]),
+                    "heldout_metrics": held_metrics[a][r],
                     "search_digest": search_digest(arm.opt)}
                 full = _full(arm.opt.problem, means[a][r])
                 reg.write_param_file(

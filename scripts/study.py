@@ -3,11 +3,14 @@
     python scripts/study.py                                  # analytic benchmark, Figure 4 style
     python scripts/study.py seeds=[0,1] generations=20 preset=quick
     python scripts/study.py curriculum=oll2014 layer=Kick_Fast_Primitive variants=null
+    python scripts/study.py --config-name leottau        # SLL / PCLL / CLL / scratch, dribble
 
 The study folder holds results.json, study.md (final fitness, mean +- s.e. per variant),
 metrics.jsonl, params/<variant>.s<seed>.txt and curves/study.png; running the same command
 again resumes it. The layers the studied layer builds on are learned first (seed 0) in
-<run_dir>/ancestors unless ``train_ancestors=false``.
+<run_dir>/ancestors unless ``train_ancestors=false``. With ``tradeoff:`` set (configs/
+leottau.yaml) it also writes tradeoff.json / tradeoff.md / curves/tradeoff.png (oll.tradeoff:
+final index against time to threshold).
 """
 import os
 
@@ -27,6 +30,7 @@ def study(cfg: DictConfig):
     from oll.params import ParamError
     from oll.study import StudyError, run_ancestors_then_study
     from oll.tasks import TaskError, set_task_packages
+    from oll.tradeoff import check_spec, write_tradeoff
 
     plain = OmegaConf.to_container(cfg, resolve=True)
     try:
@@ -40,7 +44,8 @@ def study(cfg: DictConfig):
         first = next(iter(curricula.values()))
         init = first.registry.read_param_files(list(cfg.init_params)) \
             if cfg.init_params else None
-    except (ConfigError, CurriculumError, ParamError) as e:
+        tradeoff = check_spec(plain.get("tradeoff"))
+    except (ConfigError, CurriculumError, ParamError, StudyError) as e:
         raise SystemExit(f"error: {e}") from e
     import jax
 
@@ -66,6 +71,14 @@ def study(cfg: DictConfig):
     print(f"study directory: {cfg.run_dir}")
     with open(os.path.join(cfg.run_dir, "study.md")) as f:
         print(f.read())
+    if tradeoff is not None and result.runs:  # performance vs learning speed (oll.tradeoff)
+        try:
+            write_tradeoff(cfg.run_dir, paradigms={v: c.info[cfg.layer].paradigms
+                                                   for v, c in curricula.items()}, **tradeoff)
+        except StudyError as e:
+            raise SystemExit(f"error: {e}") from e
+        with open(os.path.join(cfg.run_dir, "tradeoff.md")) as f:
+            print(f.read())
     return result
 
 
