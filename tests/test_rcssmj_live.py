@@ -25,7 +25,8 @@ from envs.agents.rcssmj.server import ServerProcess, ensure_server_venv
 pytestmark = pytest.mark.slow
 
 TEAM = "oll"
-STAND_MIN_Z = 0.55  # m: T1's torso origin stands at about 0.656 in the stand pose
+# m: the torso origin stands at about 0.656 (T1) / 0.542 (K1) in the stand pose
+STAND_MIN_Z = {"T1": 0.55, "K1": 0.45}
 SETTLE = 25  # cycles (0.5 s) to go from the spawn's zero pose to the stand pose
 
 
@@ -66,22 +67,31 @@ def _trace(agent, policy, cycles):
     return stats, zs
 
 
-def test_t1_stands(t1):
-    robot, agent, mon = t1.robot, t1.agent, t1.mon
-    stats, zs = _trace(agent, stand_policy(robot), 250)  # 5 s of simulated time
-    assert stats.cycles == 250
-    assert stats.sim_end - stats.sim_start == pytest.approx(250 * 0.02, abs=0.03)
-    after = zs[SETTLE:]
-    low = min(z for z, _ in after)
-    print(f"\nT1 stand: {stats.cycles_per_s:.1f} cycles/s (sequential), torso z "
-          f"min {low:.3f} / last {zs[-1][0]:.3f} m, up_z min {min(u for _, u in after):.4f}")
-    assert low > STAND_MIN_Z and min(u for _, u in after) > 0.95
-    assert not is_lying(agent.last, min_height=robot.lying_height)
-    # the monitor stream (the server's scene graph) agrees with the perceptions
-    st = mon.wait_for(lambda s: (TEAM, 1) in s.agents, timeout=5)
-    body = st.agents[(TEAM, 1)]
-    assert body.pos[2] == pytest.approx(agent.last.torso_pos[2], abs=0.02)
-    assert body.pos[:2] == pytest.approx(agent.last.torso_pos[:2], abs=0.02)
+@pytest.mark.parametrize("model,mode", [("T1", "--sequential"), ("K1", "--sequential"),
+                                        ("T1", "")], ids=["T1-sequential", "K1-sequential",
+                                                          "T1-realtime"])
+def test_stands(server_exe, model, mode):
+    robot = robot_spec(model)
+    with ServerProcess(server_exe, mode=mode) as srv, \
+            MonitorClient(srv.host, srv.mport) as mon, \
+            AgentClient(robot, srv.host, srv.aport, team=TEAM, unum=1) as agent:
+        agent.wait_first_perception()
+        stats, zs = _trace(agent, stand_policy(robot), 250)  # 5 s of simulated time
+        assert stats.cycles == 250
+        # one perception per 20 ms cycle: none skipped, in real time too
+        assert stats.sim_end - stats.sim_start == pytest.approx(250 * 0.02, abs=0.03)
+        after = zs[SETTLE:]
+        low, up = min(z for z, _ in after), min(u for _, u in after)
+        print(f"\n{model} stand ({mode or 'real-time'}): {stats.cycles_per_s:.1f} cycles/s, "
+              f"torso z min {low:.3f} / last {zs[-1][0]:.3f} m, up_z min {up:.4f}")
+        assert low > STAND_MIN_Z[model] and up > 0.95
+        assert not is_lying(agent.last, min_height=robot.lying_height)
+        # the monitor stream (the server's scene graph) agrees with the perceptions
+        st = mon.wait_for(lambda s: (TEAM, 1) in s.agents, timeout=5)
+        body = st.agents[(TEAM, 1)]
+        assert body.pos[2] == pytest.approx(agent.last.torso_pos[2], abs=0.02)
+        assert body.pos[:2] == pytest.approx(agent.last.torso_pos[:2], abs=0.02)
+        assert srv.alive(), srv.log()
 
 
 def test_t1_placed_lying_is_detected_then_stands_again(t1):
@@ -102,7 +112,7 @@ def test_t1_placed_lying_is_detected_then_stands_again(t1):
     # placed upright again (the move zeroes the joints), the stand holds it
     mon.move_agent(1, "Left", -3.0, 0.0, 0.70, yaw=0.0)
     _, zs = _trace(agent, stand_policy(robot), 150)
-    assert min(z for z, _ in zs[SETTLE:]) > STAND_MIN_Z
+    assert min(z for z, _ in zs[SETTLE:]) > STAND_MIN_Z["T1"]
     assert not is_lying(agent.last, min_height=robot.lying_height)
 
 
@@ -135,4 +145,4 @@ def test_play_cli_holds_the_stand(server, capsys):
 
     res = json.loads(out)
     assert res["cycles"] == 100 and res["lying"] is False
-    assert res["torso_pos"][2] > STAND_MIN_Z and res["policy"].startswith("built-in")
+    assert res["torso_pos"][2] > STAND_MIN_Z["T1"] and res["policy"].startswith("built-in")

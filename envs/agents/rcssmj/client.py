@@ -92,15 +92,25 @@ class AgentClient:
         self.last = parse_perception(msg)
         return self.last
 
-    def wait_first_perception(self) -> Perception:
+    def wait_first_perception(self, timeout: float = 60.0) -> Perception:
         """The first perception after init (the server ignores effectors sent before it).
 
-        A server that refused the init (unknown model, full team) closes the connection."""
+        The server recompiles its world when a robot joins (measured on the loaded 2-core
+        machine: 1.8 s for a T1, 7.2 s for a K1 with its meshes), hence the longer
+        ``timeout`` here. A server that refused the init (unknown model, full team) closes
+        the connection."""
+        self.sock.settimeout(timeout)
         try:
             return self.receive()
+        except TimeoutError:
+            raise TimeoutError(f"no first perception within {timeout} s after {self._init} "
+                               f"from {self.host}:{self.port}") from None
         except ConnectionError as e:
             raise ConnectionError(f"server closed the connection after {self._init}: "
                                   f"{e} (unknown robot model or team full?)") from None
+        finally:
+            if self.sock is not None:
+                self.sock.settimeout(self.timeout)
 
     def commands(self, targets: Targets) -> dict[str, JointCommand]:
         """The full command set: ``targets`` plus the stand angle for actuators it omits."""

@@ -12,7 +12,10 @@ import socket
 import subprocess
 import sys
 import threading
+import time
 from typing import Self
+
+from envs.agents.rcssmj.framing import recv_message
 
 RCSSSMJ = "rcsssmj==0.2.1"
 
@@ -90,13 +93,28 @@ class ServerProcess:
         self._ready.set()
 
     def start(self, timeout: float = 60.0) -> ServerProcess:
+        """Start it and return once it has simulated a step (its first monitor frame).
+
+        rcsssmj 0.2.1 in parallel mode (real-time or ``--sync``) activates agents before its
+        first step, and an agent joining then crashes its simulation thread (ValueError in
+        ``audio_engine.a_forward``: the audio origins are still (0, 3)); the first frame
+        on the monitor port comes after a step, so agents connecting after it are safe."""
         self.proc = subprocess.Popen(self.args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                                      text=True, bufsize=1)
         threading.Thread(target=self._pump, daemon=True).start()
+        end = time.monotonic() + timeout
         if not self._ready.wait(timeout) or self.proc.poll() is not None:
             self.stop()
             raise RuntimeError(f"rcssservermj did not start in {timeout} s: "
                                f"{' | '.join(self.lines[-5:]) or 'no output'}")
+        try:
+            with socket.create_connection((self.host, self.mport), timeout=10) as mon:
+                mon.settimeout(max(1.0, end - time.monotonic()))
+                recv_message(mon)
+        except (OSError, ConnectionError) as e:
+            self.stop()
+            raise RuntimeError(f"rcssservermj started but sent no monitor frame ({e}): "
+                               f"{' | '.join(self.lines[-5:])}") from None
         return self
 
     def alive(self) -> bool:
