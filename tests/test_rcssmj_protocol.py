@@ -259,3 +259,91 @@ def test_scene_tracker_recorded_stream():
 def test_scene_tracker_malformed(msg, match):
     with pytest.raises(ProtocolError, match=match):
         SceneTracker().feed(msg)
+
+
+# -- the loops against a fake server replaying the recordings ----------------------------
+class _FakeServer:
+    """One TCP connection on a free loopback port: sends ``frames`` (one per received
+    message after the first, like --sequential), records what the client sends."""
+
+    def __init__(self, frames, reply=True):
+        self.frames, self.reply, self.got = list(frames), reply, []
+        self.lsock = socket.create_server(("127.0.0.1", 0))
+        self.port = self.lsock.getsockname()[1]
+        self.thread = threading.Thread(target=self._serve, daemon=True)
+        self.thread.start()
+
+    def _serve(self):
+        conn, _ = self.lsock.accept()
+        with conn:
+            try:
+                if self.reply:
+                    self.got.append(recv_message(conn))  # init
+                for f in self.frames:
+                    conn.sendall(encode(f))
+                    if self.reply:
+                        self.got.append(recv_message(conn))
+            except (ConnectionError, OSError):
+                pass
+        self.lsock.close()
+
+
+def _free_port():
+    with socket.create_server(("127.0.0.1", 0)) as s:
+        return s.getsockname()[1]
+
+
+def test_agent_loop_sends_the_full_set_per_perception():
+    t1 = robot_spec("T1")
+    srv = _FakeServer(_perceptions())
+    seen = []
+    with AgentClient(t1, port=srv.port, team="Rec", unum=1) as agent:
+        first = agent.wait_first_perception()
+        stats = agent.run(lambda p: seen.append(p.time) or {"lle4": 0.5}, cycles=3)
+    srv.thread.join(5)
+    assert first.time == pytest.approx(2.21) and stats.cycles == 3
+    assert seen == pytest.approx([2.21, 2.23, 2.25])  # the policy saw every perception
+    assert srv.got[0] == b"(init T1 Rec 1)"
+    for msg in srv.got[1:4]:
+        exprs = sexp.parse(msg)
+        assert [e[0] for e in exprs] == list(t1.actuators)  # all 23, every cycle
+        assert exprs[t1.actuators.index("lle4")][:3] == ["lle4", "28.6479", "0"]  # 0.5 rad
+
+
+def test_agent_loop_until_the_server_closes():
+    srv = _FakeServer(_perceptions())
+    with AgentClient(robot_spec("T1"), port=srv.port) as agent:
+        stats = agent.run(stand_policy(robot_spec("T1")))  # cycles=None: until closed
+    assert stats.cycles == 3  # 4 perceptions: the first, then one per command
+
+
+def test_agent_refused_init_is_one_line():
+    srv = _FakeServer([], reply=False)  # closes without a perception
+    with AgentClient(robot_spec("T1"), port=srv.port) as agent, \
+            pytest.raises(ConnectionError, match="after \\(init T1 oll 1\\)") as e:
+        agent.wait_first_perception()
+    assert "\n" not in str(e.value)
+
+
+def test_monitor_client_tracks_a_stream():
+    from envs.agents.rcssmj import MonitorClient
+
+    srv = _FakeServer(FrameDecoder().feed(_read("rcssmj_monitor.bin")), reply=False)
+    with MonitorClient(port=srv.port) as mon:
+        st = mon.wait_for(lambda s: s.messages == 17, timeout=10)
+        assert st.ball.pos == pytest.approx((1.0, 2.0, 0.11), abs=0.01)
+        with pytest.raises(ValueError, match="non-finite"):
+            mon.place_ball(float("nan"), 0, 0)
+        with pytest.raises(ProtocolError):
+            mon.send("(agent (unum 1)")  # malformed: refused before sending
+
+
+def test_play_cli_errors_are_one_line(capsys):
+    from envs.agents.rcssmj.play import main
+
+    for port in (_FakeServer([], reply=False).port, _free_port()):  # refused init; nobody
+        assert main(["--port", str(port), "--cycles", "1"]) == 2
+        err = capsys.readouterr().err.strip()
+        assert err.startswith("play.py: error:") and "\n" not in err
+    assert main(["--params", "/nonexistent/dir", "--port", "1"]) == 2
+    assert "not a directory" in capsys.readouterr().err
