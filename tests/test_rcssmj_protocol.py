@@ -124,6 +124,16 @@ def test_parse_recorded_perception():
     assert angles["lle4"] == pytest.approx(math.radians(deg))
 
 
+def test_parse_recorded_seen_player():
+    (msg,) = FrameDecoder().feed(_read("rcssmj_T1_seen_player.bin"))
+    p = parse_perception(msg)
+    (pl,) = p.players
+    assert (pl.team, pl.unum) == ("Opp", 2) and set(pl.parts) == {"head", "lfoot", "rfoot"}
+    assert pl.parts["head"].distance == pytest.approx(1.8, abs=0.01)  # placed 2 m ahead
+    assert pl.parts["head"].azimuth == pytest.approx(math.radians(6.37))
+    assert (p.team_left, p.team_right) == ("Rec", "Opp") and "B" in p.seen
+
+
 def test_parse_seen_players_and_lying():
     msg = ("(time (now 3.5))(quat (n torso_quat) (q 0.7071 0 0.7071 0))"
            "(pos (n torso_pos) (p 1 2 0.14))"
