@@ -48,6 +48,7 @@ class BuildOptions:
     floor_contacts: str = "all"  # mjx only: "all" colliders or the "feet" touch the floor
     ball_pos: tuple = (1.0, 0.0)  # ball start (x, y) on the floor
     fluid: bool | None = None  # the server's air (density 1.2, viscosity 2e-5); None: C only
+    sensors: bool | None = None  # keep the server's sensors; None: C only
 
 
 def _hull_bounds(vert: np.ndarray, scale) -> tuple[np.ndarray, np.ndarray]:
@@ -119,6 +120,9 @@ def build_model(robot: str = "T1", with_ball: bool = False, mjx: bool = False,
     opt.ls_iterations = o.ls_iterations or (8 if mjx else 50)
     if o.fluid if o.fluid is not None else not mjx:
         opt.density, opt.viscosity = 1.2, 2e-5
+    if not (o.sensors if o.sensors is not None else not mjx):
+        for sen in list(spec.sensors):
+            spec.delete(sen)
     spec.worldbody.add_geom(name=FLOOR, type=mujoco.mjtGeom.mjGEOM_PLANE,
                             size=(27.5, 18.0, 0.05), rgba=(0.2, 0.6, 0.2, 1))
     if with_ball:
