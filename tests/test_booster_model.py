@@ -15,7 +15,7 @@ from envs.booster import assets
 from envs.booster import constants as C
 from envs.booster.model import build_model, model_facts
 from envs.booster.servo import MotorCommand, pd_torque
-from envs.booster.sim import CSim, server_world
+from envs.booster.sim import CSim, compare_with_server, server_world
 
 ROBOTS = ("T1", "K1")
 # the stand: torso-origin height band (m) over 2 s (measured: T1 0.654-0.664, K1 0.542-0.543)
@@ -121,17 +121,12 @@ def test_stands_like_the_servers_own_model(robot, server_cache):
     Our MJX variant changes colliders that do not touch while standing, and solves with
     4 / 8 instead of 100 / 50 iterations: 0.01 rad and 5 mm (measured 5e-4 rad, < 0.1 mm).
     """
-    srv = CSim(server_world(robot), robot, server=True).run(2.0)
-    ours = CSim(build_model(robot, with_ball=True), robot).run(2.0)
-    prim = CSim(build_model(robot, with_ball=True, mjx=True), robot).run(2.0)
-    np.testing.assert_allclose(ours["q"], srv["q"], atol=1e-6)
-    np.testing.assert_allclose(ours["torso_pos"], srv["torso_pos"], atol=1e-6)
-    np.testing.assert_allclose(prim["q"], srv["q"], atol=0.01)
-    np.testing.assert_allclose(prim["torso_pos"], srv["torso_pos"], atol=0.005)
+    r = compare_with_server(robot, 2.0)
+    assert r["c"]["max_dq"] < 1e-6 and r["c"]["max_dpos"] < 1e-6
+    assert r["mjx_variant"]["max_dq"] < 0.01 and r["mjx_variant"]["max_dpos"] < 0.005
     lo, hi = STAND_BAND[robot]
-    z = srv["torso_pos"][:, 2]
-    assert lo < z.min() and z.max() < hi
-    assert np.abs(srv["q"][-1] - C.stand_pose(robot)).max() < 0.05  # holds the pose
+    assert lo < r["server"]["torso_z_min"] and r["server"]["torso_z_max"] < hi
+    assert r["server"]["pose_err_end"] < 0.05  # holds the pose (measured 0.025 / 0.024 rad)
 
 
 def test_hulls_span_their_meshes(server_cache):

@@ -94,3 +94,31 @@ class CSim:
             pos.append(self.torso_pos)
             q.append(self.q)
         return {"t": np.array(t), "torso_pos": np.array(pos), "q": np.array(q)}
+
+
+def compare_with_server(robot: str, seconds: float = 2.0) -> dict:
+    """Stand `seconds` under our stand command in the server's own world, our MuJoCo C
+    model and our MJX variant (stepped by MuJoCo C). Returns the torso-height range of
+    each, the largest joint-angle (rad) and torso-position (m) differences to the
+    server's over every cycle, and the largest joint error from the stand pose at the end."""
+    from envs.booster.model import build_model
+
+    runs = {"server": CSim(server_world(robot), robot, server=True).run(seconds),
+            "c": CSim(build_model(robot, with_ball=True), robot).run(seconds),
+            "mjx_variant": CSim(build_model(robot, with_ball=True, mjx=True), robot).run(seconds)}
+    srv = runs["server"]
+    out = {}
+    for k, r in runs.items():
+        z = r["torso_pos"][:, 2]
+        out[k] = {"torso_z_min": float(z.min()), "torso_z_max": float(z.max()),
+                  "max_dq": float(np.abs(r["q"] - srv["q"]).max()),
+                  "max_dpos": float(np.abs(r["torso_pos"] - srv["torso_pos"]).max()),
+                  "pose_err_end": float(np.abs(r["q"][-1] - C.stand_pose(robot)).max())}
+    return out
+
+
+if __name__ == "__main__":  # python -m envs.booster.sim: the comparison, both robots
+    import json
+
+    for rob in C.ACTUATORS:
+        print(rob, json.dumps(compare_with_server(rob)))
