@@ -129,6 +129,17 @@ def test_stands_like_the_servers_own_model(robot, server_cache):
     assert r["server"]["pose_err_end"] < 0.05  # holds the pose (measured 0.025 / 0.024 rad)
 
 
+def test_falls_like_the_servers_own_model(server_cache):
+    """The K1 tipped forward by 1.2 rad from 0.45 m, soft stand gains (x 0.2), 1.5 s: it lands
+    on its head and hands (mesh colliders in the server's model, their hulls in ours) and
+    touches the ball. Our C model follows the server's to 1e-6 (measured 5.1e-8 rad and
+    2.4e-9 m: the hulls collide like the meshes); the MJX variant's boxes and missing
+    self-collisions do not (measured 0.20 rad, 26 mm: not asserted)."""
+    r = compare_with_server("K1", 1.5, tilt=1.2, z=0.45, gain_scale=0.2)
+    assert r["server"]["torso_z_min"] < 0.15  # it did fall
+    assert r["c"]["max_dq"] < 1e-6 and r["c"]["max_dpos"] < 1e-6
+
+
 def test_hulls_span_their_meshes(server_cache):
     meshes = assets.cached_robot_dir("K1") / "meshes"
     for name, hull in assets.hulls("K1").items():

@@ -96,21 +96,38 @@ class CSim:
         return {"t": np.array(t), "torso_pos": np.array(pos), "q": np.array(q)}
 
 
-def compare_with_server(robot: str, seconds: float = 2.0) -> dict:
-    """Stand `seconds` under our stand command in the server's own world, our MuJoCo C
-    model and our MJX variant (stepped by MuJoCo C). Returns the torso-height range of
-    each, the largest joint-angle (rad) and torso-position (m) differences to the
-    server's over every cycle, and the largest joint error from the stand pose at the end."""
+def compare_with_server(robot: str, seconds: float = 2.0, tilt: float = 0.0,
+                        z: float | None = None, gain_scale: float = 1.0) -> dict:
+    """Run the server's own world, our MuJoCo C model and our MJX variant (stepped by
+    MuJoCo C) from the same state under the same command for `seconds`: the stand pose
+    with the stand gains times `gain_scale`, starting from the stand (soles on the floor)
+    or, with `tilt` (rad, pitch about the torso origin, positive forward) and torso height
+    `z`, from a pose that falls. Returns per model the torso-height range, the largest
+    joint-angle (rad) and torso-position (m) differences to the server's over every cycle,
+    and the largest joint error from the stand pose at the end."""
     from envs.booster.model import build_model
+    from envs.booster.servo import stand_command
 
-    runs = {"server": CSim(server_world(robot), robot, server=True).run(seconds),
-            "c": CSim(build_model(robot, with_ball=True), robot).run(seconds),
-            "mjx_variant": CSim(build_model(robot, with_ball=True, mjx=True), robot).run(seconds)}
+    base = stand_command(robot)
+    cmd = base.replace(kp=base.kp * gain_scale, kd=base.kd * gain_scale)
+    sims = {"server": CSim(server_world(robot), robot, server=True),
+            "c": CSim(build_model(robot, with_ball=True), robot),
+            "mjx_variant": CSim(build_model(robot, with_ball=True, mjx=True), robot)}
+    runs = {}
+    for k, sim in sims.items():
+        if tilt or z is not None:
+            q = sim.d.qpos.copy()
+            adr = sim.m.jnt_qposadr[sim.m.body(sim.torso).jntadr[0]]
+            q[adr + 3:adr + 7] = (np.cos(tilt / 2), 0.0, np.sin(tilt / 2), 0.0)
+            if z is not None:
+                q[adr + 2] = z
+            sim.reset(q)
+        runs[k] = sim.run(seconds, cmd)
     srv = runs["server"]
     out = {}
     for k, r in runs.items():
-        z = r["torso_pos"][:, 2]
-        out[k] = {"torso_z_min": float(z.min()), "torso_z_max": float(z.max()),
+        h = r["torso_pos"][:, 2]
+        out[k] = {"torso_z_min": float(h.min()), "torso_z_max": float(h.max()),
                   "max_dq": float(np.abs(r["q"] - srv["q"]).max()),
                   "max_dpos": float(np.abs(r["torso_pos"] - srv["torso_pos"]).max()),
                   "pose_err_end": float(np.abs(r["q"][-1] - C.stand_pose(robot)).max())}
@@ -121,4 +138,6 @@ if __name__ == "__main__":  # python -m envs.booster.sim: the comparison, both r
     import json
 
     for rob in C.ACTUATORS:
-        print(rob, json.dumps(compare_with_server(rob)))
+        print(rob, "stand", json.dumps(compare_with_server(rob)))
+        print(rob, "fall", json.dumps(compare_with_server(rob, 1.5, tilt=1.2, z=0.45,
+                                                          gain_scale=0.2)))
