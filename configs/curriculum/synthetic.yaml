@@ -20,6 +20,9 @@ variants:
   seam: {}
   sll: {Joint: {reopen: []}}
   cll: {Joint: {reopen: [a, b]}}
+  # CLL's mask learned from scratch: a and b start from their defaults, not Sub_A's and
+  # Sub_B's learned values (Leottau et al.'s baseline; docs/studies.md)
+  scratch: {Joint: {reopen: [a, b], fresh: [a, b]}}
   # the seam chosen automatically (oll.seams: sensitivity, then a race of candidate masks)
   # among all of a and b, instead of by the designer
   auto: {Joint: {seam: auto, reopen: [a, b]}}
