@@ -81,7 +81,9 @@ def _edit_robot(spec: mujoco.MjSpec, robot: str, mjx: bool) -> list[str]:
             lo, hi = bounds[g.meshname]
             g.type = mujoco.mjtGeom.mjGEOM_BOX
             g.size = (hi - lo) / 2
-            g.pos = np.asarray(g.pos) + (hi + lo) / 2  # K1 mesh geoms sit at the body origin
+            centre = np.zeros(3)  # of the hull's box, mesh file frame -> body frame
+            mujoco.mju_rotVecQuat(centre, (hi + lo) / 2, np.asarray(g.quat, float))
+            g.pos = np.asarray(g.pos) + centre
             g.meshname = ""
     if mjx:
         for ms in list(spec.meshes):

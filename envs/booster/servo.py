@@ -59,13 +59,16 @@ class Joints:
     limit: np.ndarray = struct.field(pytree_node=False)
 
 
-def joints(m, robot: str, prefix: str = "") -> Joints:
+def joints(m, robot: str, prefix: str = "", act_suffix: str = "") -> Joints:
     """Index tables of a model built by envs.booster.model (MjModel or mjx.Model: names are
-    looked up on the MjModel, so pass that and reuse the tables)."""
+    looked up on the MjModel, so pass that and reuse the tables). For the server's own
+    world: prefix "r-" and act_suffix "_tau" (its motors)."""
     ids = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, prefix + j) for j in C.joints(robot)]
-    if min(ids) < 0:
-        raise ValueError(f"model has no joints of the {robot}")
-    act = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, prefix + a) for a in C.actuators(robot)]
+    act = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, prefix + a + act_suffix)
+           for a in C.actuators(robot)]
+    if min(ids) < 0 or min(act) < 0:
+        raise ValueError(f"model has not the joints and actuators of the {robot} "
+                         f"(prefix {prefix!r}, actuator suffix {act_suffix!r})")
     return Joints(qadr=np.asarray(m.jnt_qposadr[ids]), dadr=np.asarray(m.jnt_dofadr[ids]),
                   act=np.asarray(act), limit=C.force_limits(robot))
 

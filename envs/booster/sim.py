@@ -38,13 +38,12 @@ class CSim:
     def __init__(self, m: mujoco.MjModel, robot: str, server: bool = False):
         self.m, self.d, self.robot, self.server = m, mujoco.MjData(m), robot, server
         self.prefix = SERVER_PREFIX if server else ""
-        self.J = joints(m, robot, self.prefix)
+        self.J = joints(m, robot, self.prefix, "_tau" if server else "")
         self.torso = m.body(self.prefix + TORSO).id
         self.n_sub = round(CYCLE / m.opt.timestep)
         if server:
-            act = [[m.actuator(f"{self.prefix}{a}_{k}").id for k in ("tau", "pos", "vel")]
-                   for a in C.actuators(robot)]
-            self.a_tau, self.a_pos, self.a_vel = np.array(act).T
+            self.a_tau, self.a_pos, self.a_vel = (
+                joints(m, robot, self.prefix, k).act for k in ("_tau", "_pos", "_vel"))
         self.reset()
 
     def reset(self, qpos=None):
