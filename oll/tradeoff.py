@@ -145,11 +145,13 @@ def tradeoff_table(t: Mapping) -> str:
         cells = [f"{r[n]['mean']:.2f} +- {r[n]['se']:.2f}" for n in names]
         tt = r["time_to_threshold"]
         mc = "never" if r["mean_curve_time"] is None else str(r["mean_curve_time"])
-        lines.append(f"| {v} | {', '.join(r['paradigms']) or '-'} | {r['dim']} | "
+        dim = "-" if r["dim"] is None else r["dim"]
+        lines.append(f"| {v} | {', '.join(r['paradigms']) or '-'} | {dim} | "
                      + " | ".join(cells) + f" | {tt['mean']:.1f} +- {tt['se']:.1f} | "
                      f"{r['reached']}/{tt['n']} | {mc} |")
+    final = t.get("final", "held-out evaluation of each run's final search mean")
     return "\n".join(lines) + (
-        "\n\nIndices: held-out value of each run's final search mean, mean +- s.e. over seeds. "
+        f"\n\nIndices: {final}, mean +- s.e. over seeds. "
         "Time to threshold: evaluations until the run's population-mean curve first reaches "
         "the threshold; a run that never does counts as its whole budget "
         f"({next(iter(t['variants'].values()))['budget_evaluations']} evaluations).\n")
@@ -206,12 +208,47 @@ def plot_curves(t: Mapping, path: str):
     plt.close(fig)
 
 
+def load_partial(run_dir: str) -> tuple[dict, dict]:
+    """(results, history) of a study folder cut short (``metrics.jsonl`` only): the
+    generations every run has completed are the budget, and each run's *final* indices are
+    its last generation's population means (not a held-out evaluation of the mean)."""
+    path = os.path.join(run_dir, "metrics.jsonl")
+    if not os.path.isfile(path):
+        raise StudyError(f"{path}: not found (not a study folder?)")
+    history: dict = {}
+    with open(path) as f:
+        for line in f:
+            row = json.loads(line)
+            history.setdefault(run_label(row.pop("variant"), int(row.pop("seed"))),
+                               []).append(row)
+    if not history:
+        raise StudyError(f"{path}: no generation finished yet")
+    n = min(len(rows) for rows in history.values())
+    variants = list(dict.fromkeys(k.rsplit("/s", 1)[0] for k in history))
+    seeds = sorted({int(k.rsplit("/s", 1)[1]) for k in history})
+    runs = {}
+    for lab, rows in history.items():
+        history[lab] = rows[:n]
+        last = rows[n - 1]
+        runs[lab] = {"population": last["evaluations"] // last["generation"],
+                     "heldout_metrics": {k[5:]: v for k, v in last.items()
+                                         if k.startswith("task/")}}
+    results = {"layer": os.path.basename(os.path.normpath(run_dir)), "seeds": seeds,
+               "generations": n, "runs": runs, "variants": {v: {} for v in variants},
+               "partial": True}
+    return results, history
+
+
 def write_tradeoff(run_dir: str, metric: str = "leottau_F", threshold: float | str = 27.0,
                    lower_is_better: bool = True, indices: Sequence[str] = tuple(LEOTTAU_INDICES),
-                   paradigms: Mapping[str, Sequence[str]] | None = None) -> dict:
-    """``analyse`` a finished study folder and write its files (module docstring)."""
-    results, history = load_study(run_dir)
+                   paradigms: Mapping[str, Sequence[str]] | None = None,
+                   partial: bool = False) -> dict:
+    """``analyse`` a finished study folder and write its files (module docstring).
+    ``partial``: a folder cut short, from its ``metrics.jsonl`` alone (``load_partial``)."""
+    results, history = load_partial(run_dir) if partial else load_study(run_dir)
     t = analyse(results, history, metric, threshold, lower_is_better, indices, paradigms)
+    t["final"] = ("last generation's population mean (study cut short)" if partial
+                  else "held-out evaluation of each run's final search mean")
     with open(os.path.join(run_dir, "tradeoff.json"), "w") as f:
         json.dump(t, f, indent=1)
     with open(os.path.join(run_dir, "tradeoff.md"), "w") as f:

@@ -12,7 +12,7 @@ import pytest
 from envs.rollout import CYCLE
 from envs.tasks import measure
 from oll.curriculum import Curriculum, CurriculumError
-from oll.runner import apply_seeds, run_curriculum
+from oll.runner import apply_seeds
 from oll.study import StudyError, run_study
 from oll.tradeoff import analyse, check_spec, time_to_threshold, write_tradeoff
 
@@ -166,11 +166,8 @@ def test_time_to_threshold_arithmetic():
 def test_tradeoff_of_a_study_folder(tmp_path):
     """End to end on the analytic benchmark: a study, its held-out metrics, the trade-off."""
     cur = {v: Curriculum.from_yaml(SYNTH, variant=v) for v in ("seam", "sll", "cll")}
-    store = run_curriculum(cur["seam"], str(tmp_path / "subs"), layers=["Sub_A", "Sub_B"],
-                           seed=0, progress=False, tensorboard=False, checkpoint_every=50,
-                           ).theta
-    d = str(tmp_path / "study")
-    st = run_study(cur, "Joint", [0, 1], d, init_theta=store, generations=8)
+    d = str(tmp_path / "study")  # on the registry's defaults (no ancestors: fast)
+    st = run_study(cur, "Joint", [0, 1], d, generations=8)
     held = st.runs["seam/s0"]["heldout_metrics"]
     assert held["error"] == pytest.approx(-st.runs["seam/s0"]["heldout_mean"], rel=1e-5)
     t = write_tradeoff(d, metric="error", threshold="auto", indices=["error"],
@@ -186,6 +183,13 @@ def test_tradeoff_of_a_study_folder(tmp_path):
     assert t["variants"]["sll"]["paradigms"] == ["SLL"]
     with open(os.path.join(d, "tradeoff.md")) as f:
         assert "| seam |" in f.read()
+    # a folder cut short: from metrics.jsonl alone, the last generation's population means
+    p = write_tradeoff(d, metric="error", threshold=t["threshold"], indices=["error"],
+                       partial=True)
+    assert p["variants"]["cll"]["time_to_threshold"] == t["variants"]["cll"]["time_to_threshold"]
+    assert p["variants"]["sll"]["error"]["values"][0] == pytest.approx(
+        st.history["sll/s0"][-1]["task/error"])
+    assert p["final"].startswith("last generation")
 
 
 @pytest.mark.slow
