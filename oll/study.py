@@ -20,9 +20,9 @@ ends: the same key derivation, the same ask/tell code (``LayerOptimizer.propose`
 The study folder is resumable like a training run (one orbax checkpoint of all runs every
 ``checkpoint_every`` generations, identity-checked, folder-locked) and ends with:
 ``results.json`` (per run: best, stored mean's held-out fitness and task metrics, summary;
-per variant:
-mean and standard error over seeds), ``study.md`` (that table), ``metrics.jsonl`` (one row
-per run and generation, with ``variant`` and ``seed``), ``params/<variant>.s<seed>.txt``
+per variant: mean and standard error over seeds), ``study.md`` (that table),
+``metrics.jsonl`` (one row per run and generation, with ``variant`` and ``seed``),
+``params/<variant>.s<seed>.txt``
 and ``curves/study.png`` (mean +- standard error over seeds per generation, as the
 article's Figure 4).
 """
