@@ -401,7 +401,7 @@ def test_skill_param_file_names_checked_against_declarations(tmp_path):
     (8, {"std_init": "1"}, "std_init must be a finite number > 0, got '1'"),
     (8, {"bound_penalty": -1.0}, "bound_penalty must be a finite number >= 0"),
     (8, {"bound_penalty": float("nan")}, "bound_penalty must be a finite number >= 0"),
-    (8, {"strategy": "CMA_EZ"}, "unknown evosax strategy 'CMA_EZ'"),  # already handled
+    (8, {"strategy": "CMA_EZ"}, "unknown strategy 'CMA_EZ'"),  # already handled
     (8, {"sigma": 1.0}, "unknown optimizer option(s) ['sigma']"),  # already handled
 ])
 def test_layer_optimizer_refuses_bad_settings(population, options, fragment):

@@ -69,6 +69,13 @@ def __getattr__(name):
     raise AttributeError(f"module 'envs.nao' has no attribute {name!r}")
 
 
+# `layout` names both a submodule and its main function. Importing a submodule sets the
+# package attribute of that name, so once anything ran `import envs.nao.layout`,
+# `from envs.nao import layout` would give the module. Bind the function eagerly (the
+# module is light: numpy and the constants).
+from envs.nao.layout import layout  # noqa: E402
+
+
 def stand_pose(body_type: int = 0):
     """Joint targets (rad, JOINT order of the type) of the release's stand pose."""
     import numpy as np
