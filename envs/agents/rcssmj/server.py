@@ -11,6 +11,7 @@ import os
 import socket
 import subprocess
 import sys
+import tempfile
 import threading
 import time
 from typing import Self
@@ -75,12 +76,16 @@ class ServerProcess:
     """``rcssservermj --host H --aport A --mport M --no-render <mode>`` as a child process."""
 
     def __init__(self, exe: str, host: str = "127.0.0.1", aport: int | None = None,
-                 mport: int | None = None, mode: str = "--sequential", extra=()):
+                 mport: int | None = None, mode: str = "--sequential", extra=(),
+                 cwd: str | None = None):
         if aport is None or mport is None:
             aport, mport = free_ports(2)
         self.exe, self.host, self.aport, self.mport = exe, host, aport, mport
         self.args = [exe, "--host", host, "--aport", str(aport), "--mport", str(mport),
                      "--no-render", *([mode] if mode else []), *extra]
+        # The server writes console.log into its working directory: keep it out of the
+        # caller's (a repository checkout, a notebook folder) in a fresh temporary folder.
+        self.cwd = cwd or tempfile.mkdtemp(prefix="rcssservermj-")
         self.proc: subprocess.Popen | None = None
         self.lines: list[str] = []
         self._ready = threading.Event()
@@ -100,7 +105,7 @@ class ServerProcess:
         ``audio_engine.a_forward``: the audio origins are still (0, 3)); the first frame
         on the monitor port comes after a step, so agents connecting after it are safe."""
         self.proc = subprocess.Popen(self.args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                                     text=True, bufsize=1)
+                                     text=True, bufsize=1, cwd=self.cwd)
         threading.Thread(target=self._pump, daemon=True).start()
         end = time.monotonic() + timeout
         if not self._ready.wait(timeout) or self.proc.poll() is not None:
