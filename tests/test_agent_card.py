@@ -5,6 +5,8 @@ import os
 import subprocess
 import sys
 
+import pytest
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SCRIPT = os.path.join(ROOT, "scripts", "evaluate_agent.py")
 
@@ -14,6 +16,7 @@ def _run(*args):
                           cwd=ROOT, timeout=900)
 
 
+@pytest.mark.slow  # ~170 s on 2 cores (every behaviour replayed in C)
 def test_quick_card_of_the_hand_written_agent(tmp_path):
     r = _run("--defaults", "--quick", "--json", "--out", str(tmp_path))
     assert r.returncode == 0, r.stderr[-2000:]

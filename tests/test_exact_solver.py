@@ -63,6 +63,7 @@ def _contact_states(m, n_cycles=60, every=4):
     return [np.stack(x) for x in zip(*out)]
 
 
+@pytest.mark.slow  # ~45 s; the minimiser tests stay by default
 def test_exact_solve_matches_mjx_and_converged_c_on_contact_states():
     from mujoco import mjx
     from mujoco.mjx._src import solver as mjx_solver

@@ -85,6 +85,7 @@ def _train(run_dir, *extra):
         cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
 
 
+@pytest.mark.slow  # ~125 s; test_interrupted_run_resumes_bit_identical covers resume by default
 def test_train_script_killed_mid_run_resumes(tmp_path):
     """SIGKILL train.py once its first checkpoint exists; the rerun ends where a clean run
     ends (same learned parameter file)."""

@@ -52,7 +52,14 @@ def assert_same(result, run_dir, reference):
         assert got[name] == ref_files[name], name
 
 
-@pytest.mark.parametrize("step", rc.STEPS[:-1])
+# the default suite stops at two checkpoints (the middle and the last but one); -m slow at
+# every checkpoint
+_DEFAULT_STEPS = {rc.STEPS[len(rc.STEPS) // 2 - 1], rc.STEPS[-2]}
+
+
+@pytest.mark.parametrize("step", [
+    s if s in _DEFAULT_STEPS else pytest.param(s, marks=pytest.mark.slow)
+    for s in rc.STEPS[:-1]])
 def test_stopped_at_every_checkpoint_resumes_bit_identical(tmp_path, reference, step):
     cur = rc.seeded_curriculum()
     part = rc.run(cur, tmp_path, stop_after_generations=step)

@@ -147,6 +147,7 @@ def _spec():
         return yaml.safe_load(f)
 
 
+@pytest.mark.slow  # ~40 s CLI compile; the in-process study tests stay by default
 def test_study_script(tmp_path):
     """scripts/study.py: a bad value fails in one line before anything is written; a good
     config learns the ancestors, runs the study, prints and writes its table."""

@@ -7,9 +7,10 @@ failed kick) must instead at least start more often than the null policy.
 Loops over the registry, so a new task is checked without editing this file. One build and
 one compiled evaluator per task serve both policies (the policy is an input), 2 scenarios
 (getups: 3, one of each kind of start: placed lying, pushed, out of walking). The default
-suite checks one task of each family (tasks declared with the same config type share their
-builder: the six kicks, the two getups, the two walk courses); ``-m slow`` checks the others
-and the two-robot kickoff (``SLOW_FAMILIES``).
+suite checks one task of each primitive family and the walk course (tasks declared with the
+same config type share their builder: the six kicks, the two getups, the two walk courses);
+``-m slow`` checks the others, the behaviours, the dribble, the approach and the two-robot
+kickoff (``SLOW_FAMILIES``: each compiles for over a minute on 2 cores).
 """
 import jax
 import jax.numpy as jnp
@@ -34,8 +35,11 @@ def _family(name):
 
 
 # the first task of each family runs by default, the rest under -m slow; so do families
-# whose one task compiles for minutes on 2 cores (the two-robot kickoff: ~150 s)
-SLOW_FAMILIES = {"KickoffBehaviorConfig"}
+# whose one task compiles for more than a minute on 2 cores (the two-robot kickoff ~150 s;
+# the behaviours and the walking-agent tasks 76-94 s each: with them the default suite ran
+# 21 min): the default suite checks the primitives' builders and the walk course's
+SLOW_FAMILIES = {"KickoffBehaviorConfig", "GetupBehaviorConfig", "KickBehaviorConfig",
+                 "ApproachConfig", "DribbleConfig"}
 _FIRST = {}
 for _n in DECLARED:
     _FIRST.setdefault(_family(_n), _n)
@@ -70,7 +74,7 @@ def _covering_key(task, n):
 def test_every_family_has_a_default_null_policy_check():
     defaults = [c for c in NULL_CASES if isinstance(c, str)]
     assert {_family(n) for n in defaults} == {_family(n) for n in DECLARED} - SLOW_FAMILIES
-    assert len(defaults) == len({_family(n) for n in DECLARED} - SLOW_FAMILIES) == 7
+    assert len(defaults) == len({_family(n) for n in DECLARED} - SLOW_FAMILIES) == 3
 
 
 @pytest.mark.parametrize("task_id", NULL_CASES)

@@ -163,6 +163,7 @@ def test_all_types_sprint(body_type):
     assert r["falls"] == 0 and r["mean_body_velocity"][0] >= 0.3, r
 
 
+@pytest.mark.slow  # ~22 s CLI compile
 def test_evaluate_cli_json():
     """`evaluate.py walk ... --json` prints one clean JSON object with the metrics."""
     import json

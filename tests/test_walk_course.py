@@ -246,6 +246,7 @@ def test_walk_mjx_and_c_replay_agree(tiny):
     assert float(m["distance_to_targets"]) == pytest.approx(c["distance_to_targets"], abs=0.1)
 
 
+@pytest.mark.slow  # ~25 s CLI compile
 def test_walk_cli_reads_a_runs_registry_names(tmp_path):
     """``evaluate.py walk --params`` takes a run's parameter file (registry names: the walk
     block of ``--set`` is applied, other blocks skipped); unknown plain names still fail."""
