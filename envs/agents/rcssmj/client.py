@@ -21,7 +21,7 @@ from envs.agents.rcssmj.effectors import (
     init_message,
 )
 from envs.agents.rcssmj.errors import ProtocolError
-from envs.agents.rcssmj.framing import recv_message, send_message
+from envs.agents.rcssmj.framing import close_socket, recv_message, send_message
 from envs.agents.rcssmj.perception import Perception, parse_perception
 from envs.agents.rcssmj.robots import RobotSpec
 
@@ -67,11 +67,7 @@ class AgentClient:
 
     def close(self) -> None:
         if self.sock is not None:
-            try:
-                self.sock.shutdown(socket.SHUT_RDWR)
-            except OSError:
-                pass
-            self.sock.close()
+            close_socket(self.sock)
             self.sock = None
 
     def __enter__(self) -> Self:

@@ -73,3 +73,12 @@ def recv_message(sock: socket.socket, max_message: int = MAX_MESSAGE) -> bytes:
 
 def send_message(sock: socket.socket, payload: str | bytes) -> None:
     sock.sendall(encode(payload))
+
+
+def close_socket(sock: socket.socket) -> None:
+    """Shut a connection down both ways (ignoring a peer that already went) and close it."""
+    try:
+        sock.shutdown(socket.SHUT_RDWR)
+    except OSError:
+        pass
+    sock.close()

@@ -26,7 +26,7 @@ from typing import Self
 from envs.agents.rcssmj import sexp
 from envs.agents.rcssmj.effectors import _atom, _num
 from envs.agents.rcssmj.errors import ProtocolError
-from envs.agents.rcssmj.framing import recv_message, send_message
+from envs.agents.rcssmj.framing import close_socket, recv_message, send_message
 
 
 def _nd(node: sexp.SExp) -> list[sexp.SExp]:
@@ -242,11 +242,7 @@ class MonitorClient:
     def close(self) -> None:
         self._closing = True
         if self.sock is not None:
-            try:
-                self.sock.shutdown(socket.SHUT_RDWR)
-            except OSError:
-                pass
-            self.sock.close()
+            close_socket(self.sock)
         if self._thread is not None:
             self._thread.join(timeout=5)
 
