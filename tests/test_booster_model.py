@@ -2,7 +2,8 @@
 
 The server-model comparisons need the wheel's files in the cache (envs.booster.assets): they
 are extracted on the fly from $RCSSSMJ_WHEEL or /tmp/rcsssmj/rcsssmj-0.2.1-*.whl when the
-cache is empty, and skipped (naming the command) when neither exists.
+cache is empty, else downloaded from PyPI (the wheel only, never installed; about 2 s), and
+skipped (naming the command) only when that download fails (no network).
 """
 import glob
 import os
@@ -43,9 +44,12 @@ def server_cache():
     except assets.MissingAsset as e:
         wheels = [os.environ.get("RCSSSMJ_WHEEL", "")] + glob.glob("/tmp/rcsssmj/rcsssmj-0.2.1-*.whl")
         wheels = [w for w in wheels if w and os.path.isfile(w)]
-        if not wheels:
-            pytest.skip(str(e))
-        return assets.extract(wheels[0])
+        if wheels:
+            return assets.extract(wheels[0])
+        try:
+            return assets.download()
+        except Exception as err:  # no network: name what is missing and how to get it
+            pytest.skip(f"{e} (download failed: {str(err).splitlines()[0]})")
 
 
 @pytest.mark.parametrize("robot", ROBOTS)

@@ -22,6 +22,7 @@ from __future__ import annotations
 import argparse
 import os
 import pathlib
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -85,21 +86,38 @@ def cached_world_xml() -> pathlib.Path:
 
 def extract(wheel, dest: pathlib.Path | None = None) -> pathlib.Path:
     """Unpack `rcsssmj/resources/` (and the package's MIT LICENSE) of the wheel into the
-    cache. Returns the cache folder."""
+    cache. Returns the cache folder.
+
+    The files are unpacked into a private folder first and then moved in (the folder in one
+    rename when the cache is new, else file by file with atomic replaces), so a reader never
+    sees a half-written cache, e.g. two test workers filling it at once."""
     dest = pathlib.Path(dest) if dest is not None else cache_dir()
     wheel = _need(pathlib.Path(wheel), "pip download --no-deps rcsssmj==0.2.1 -d DIR")
     prefix = "rcsssmj/resources/"
-    with zipfile.ZipFile(wheel) as z:
-        names = [n for n in z.namelist() if n.startswith(prefix) and not n.endswith((".py", "/"))]
-        if not names:
-            raise MissingAsset(f"{wheel} holds no {prefix}: is it the rcsssmj {VERSION} wheel?")
-        for n in names:
-            out = dest / n[len(prefix):]
-            out.parent.mkdir(parents=True, exist_ok=True)
-            out.write_bytes(z.read(n))
-        for n in z.namelist():
-            if n.endswith(".dist-info/licenses/LICENSE"):
-                (dest / "LICENSE.rcsssmj").write_bytes(z.read(n))
+    dest.parent.mkdir(parents=True, exist_ok=True)
+    tmp = pathlib.Path(tempfile.mkdtemp(prefix=f".{dest.name}.", dir=dest.parent))
+    try:
+        with zipfile.ZipFile(wheel) as z:
+            names = [n for n in z.namelist()
+                     if n.startswith(prefix) and not n.endswith((".py", "/"))]
+            if not names:
+                raise MissingAsset(f"{wheel} holds no {prefix}: is it the rcsssmj {VERSION} wheel?")
+            for n in names:
+                out = tmp / n[len(prefix):]
+                out.parent.mkdir(parents=True, exist_ok=True)
+                out.write_bytes(z.read(n))
+            for n in z.namelist():
+                if n.endswith(".dist-info/licenses/LICENSE"):
+                    (tmp / "LICENSE.rcsssmj").write_bytes(z.read(n))
+        try:
+            tmp.rename(dest)
+        except OSError:  # the cache exists: replace its files one by one
+            for f in sorted(p for p in tmp.rglob("*") if p.is_file()):
+                out = dest / f.relative_to(tmp)
+                out.parent.mkdir(parents=True, exist_ok=True)
+                os.replace(f, out)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
     return dest
 
 
