@@ -32,38 +32,22 @@ import numpy as np
 
 from . import language as L
 from .paramfile import read_param_files_locs
+from .tables import NAO, JointTable, table_for
 
 try:  # the fixed joint order lives with the robot model
     from envs.nao.constants import JOINT_NAMES_TOES
 except ImportError:  # pragma: no cover
     JOINT_NAMES_TOES = None
 
-EFFECTOR_ORDER = tuple(
-    ["EFF_H1", "EFF_H2"]
-    + [f"EFF_LA{i}" for i in range(1, 5)]
-    + [f"EFF_RA{i}" for i in range(1, 5)]
-    + [f"EFF_LL{i}" for i in range(1, 7)]
-    + [f"EFF_RL{i}" for i in range(1, 7)]
-    + ["EFF_LL7", "EFF_RL7"]
-)
-JOINTS = tuple(L.EFFECTORS[e] for e in EFFECTOR_ORDER)
+# The Nao's table (the default) under the names the Nao code uses.
+EFFECTOR_ORDER = NAO.effectors
+JOINTS = NAO.joints
 if JOINT_NAMES_TOES is not None:
     assert JOINTS == tuple(JOINT_NAMES_TOES), "effector order must match envs.nao.constants"
-EFF_INDEX = {e: i for i, e in enumerate(EFFECTOR_ORDER)}
-N_JOINTS = len(EFFECTOR_ORDER)  # 24
-
-# The pose `reset` returns a limb group to (degrees): the release's documented reset pose.
-INITIAL_POSE_DEG = {
-    "EFF_H1": 0.0, "EFF_H2": -45.0,
-    "EFF_LA1": -50.0, "EFF_LA2": 30.0, "EFF_LA3": 0.0, "EFF_LA4": -50.0,
-    "EFF_RA1": -50.0, "EFF_RA2": -30.0, "EFF_RA3": 0.0, "EFF_RA4": 50.0,
-    "EFF_LL1": 0.0, "EFF_LL2": 6.0, "EFF_LL3": 18.0, "EFF_LL4": -30.0, "EFF_LL5": 18.0,
-    "EFF_LL6": -6.0,
-    "EFF_RL1": 0.0, "EFF_RL2": -6.0, "EFF_RL3": 18.0, "EFF_RL4": -30.0, "EFF_RL5": 18.0,
-    "EFF_RL6": 6.0,
-    "EFF_LL7": 0.0, "EFF_RL7": 0.0,
-}
-INITIAL_POSE = np.array([INITIAL_POSE_DEG[e] for e in EFFECTOR_ORDER]) * (math.pi / 180.0)
+EFF_INDEX = NAO.index
+N_JOINTS = NAO.n  # 24
+INITIAL_POSE_DEG = NAO.initial_deg  # the pose `reset` returns a limb group to (degrees)
+INITIAL_POSE = NAO.initial_pose()
 
 _DEG = math.pi / 180.0
 
@@ -206,9 +190,15 @@ class CompiledSkill:
     mirrored_from: Optional[str] = None
     source: Optional[L.Loc] = None
     ast: Optional[L.Skill] = None
+    table: JointTable = NAO  # the robot whose effectors the columns are
 
-    joint_names = JOINTS
-    effector_names = EFFECTOR_ORDER
+    @property
+    def joint_names(self) -> tuple:
+        return self.table.joints
+
+    @property
+    def effector_names(self) -> tuple:
+        return self.table.effectors
 
     @property
     def n_keyframes(self) -> int:
@@ -428,13 +418,17 @@ def compile_skill(
     param_order: Optional[list] = None,
     initial_pose_deg: Optional[dict] = None,
     param_files: tuple = (),
+    table: Optional[JointTable] = None,
 ) -> CompiledSkill:
     """Compile one skill.
 
     decls: {name: ParamDecl}; values: {name: (value, Loc)} from the parameter files.
     param_order: force a parameter order (a mirrored skill shares its source's).
+    table: the robot's joint table (envs.skills.tables; None: the Nao's): the columns of
+    the keyframe tables and the pose ``reset`` returns to.
     """
-    init = dict(INITIAL_POSE_DEG)
+    table = table or NAO
+    init = dict(table.initial_deg)
     init.update(initial_pose_deg or {})
     used = skill_params(skill)
     first = dict(used)
@@ -478,7 +472,8 @@ def compile_skill(
         scales.append(sc)
         defaults.append(v)
 
-    K, J = len(skill.keyframes), N_JOINTS
+    K, J = len(skill.keyframes), table.n
+    eff_index = table.index
     abs_mask = np.zeros((K, J), bool)
     scale_mask = np.zeros((K, J), bool)
     tgt = [[None] * J for _ in range(K)]
@@ -488,20 +483,20 @@ def compile_skill(
         for m in kf.macros:
             if isinstance(m, L.SetTarget):
                 for eff, e in m.pairs:
-                    j = EFF_INDEX[eff]
+                    j = eff_index[eff]
                     abs_mask[k, j], tgt[k][j] = True, e
             elif isinstance(m, L.IncTarget):
                 for eff, e in m.pairs:
-                    j = EFF_INDEX[eff]
+                    j = eff_index[eff]
                     tgt[k][j] = _add(tgt[k][j], e)
             elif isinstance(m, L.Reset):
                 for g in m.groups:
-                    for eff in L.LIMB_GROUPS[g]:
-                        j = EFF_INDEX[eff]
+                    for eff in table.groups[g]:
+                        j = eff_index[eff]
                         abs_mask[k, j], tgt[k][j] = True, L.Num(init[eff])
             elif isinstance(m, L.SetScale):
                 for eff, e in m.pairs:
-                    j = EFF_INDEX[eff]
+                    j = eff_index[eff]
                     scale_mask[k, j], scl[k][j] = True, e
             elif isinstance(m, L.Wait):
                 waits.append(m.seconds)
@@ -543,6 +538,7 @@ def compile_skill(
         mirrored_from=skill.mirrored_from,
         source=skill.loc,
         ast=skill,
+        table=table,
     )
 
 
@@ -560,6 +556,7 @@ def compile_file(skill_file: L.SkillFile, param_files=(), **kw) -> dict:
             raise L.SkillSyntaxError(loc, f"unknown parameter {name}: {skill_file.path} "
                                      f"declares no PARAM ${name}{hint}")
     out = {}
+    kw.setdefault("table", skill_file.table)
     for name, sk in skill_file.skills().items():
         order = None
         if sk.mirrored_from is not None:
@@ -570,9 +567,12 @@ def compile_file(skill_file: L.SkillFile, param_files=(), **kw) -> dict:
     return out
 
 
-def compile_text(text: str, param_values: Optional[dict] = None, path: str = "<string>", **kw) -> dict:
-    """Convenience: compile skill text with defaults given as a dict {name: value}."""
-    f = L.parse(text, path)
+def compile_text(text: str, param_values: Optional[dict] = None, path: str = "<string>",
+                 table: Optional[JointTable] = None, **kw) -> dict:
+    """Convenience: compile skill text with defaults given as a dict {name: value}, on the
+    robot of ``table`` (None: the Nao)."""
+    f = L.parse(text, path, table)
+    kw["table"] = table
     values = {k: (float(v), L.Loc("<values>", 0, 0)) for k, v in (param_values or {}).items()}
     out = {}
     for name, sk in f.skills().items():
@@ -585,6 +585,9 @@ def concat_skills(name: str, skills) -> CompiledSkill:
     """One skill that runs the given skills back to back (running targets carry over).
     Parameters are the union of theirs, by name, in order of first appearance."""
     skills = list(skills)
+    if any(s.table is not skills[0].table for s in skills):
+        raise ValueError(f"concat_skills {name}: the skills are for different robots "
+                         f"({', '.join(s.table.name for s in skills)})")
     names, lo, hi, sc, de = [], [], [], [], []
     for s in skills:
         for i, n in enumerate(s.param_names):
@@ -626,6 +629,7 @@ def concat_skills(name: str, skills) -> CompiledSkill:
         scale_mask=np.concatenate([s.scale_mask for s in skills]),
         program=_Concat(),
         has_ballpose=False,
+        table=skills[0].table,
     )
 
 
@@ -649,19 +653,30 @@ def library_files(name: str, body_type: int = 0):
     return skl, params
 
 
-def load_library(name: str, body_type: int = 0, extra_param_files=()) -> dict:
+def library_robot(name: str) -> Optional[str]:
+    """The robot a library file is written for: ``t1_*`` the T1, ``k1_*`` the K1, else the
+    Nao (None)."""
+    head = name.split("_", 1)[0].upper()
+    return head if head in ("T1", "K1") else None
+
+
+def load_library(name: str, body_type: int = 0, extra_param_files=(),
+                 robot: Optional[str] = None) -> dict:
     """All skills of a library file, e.g. ``load_library('kick_long')`` ->
-    {'KICK_LONG_LEFT': ..., 'KICK_LONG_RIGHT': ...}."""
+    {'KICK_LONG_LEFT': ..., 'KICK_LONG_RIGHT': ...}. ``robot`` picks the joint table
+    ("NAO", "T1", "K1"); None: from the file name (:func:`library_robot`)."""
     skl, params = library_files(name, body_type)
-    out = compile_file(L.parse_file(skl), list(params) + list(extra_param_files))
+    table = table_for(robot if robot is not None else library_robot(name))
+    out = compile_file(L.parse_file(skl, table), list(params) + list(extra_param_files))
     for s in out.values():
         s.library_name = name
     return out
 
 
-def load_skill(name: str, body_type: int = 0, which: Optional[str] = None, extra_param_files=()):
+def load_skill(name: str, body_type: int = 0, which: Optional[str] = None, extra_param_files=(),
+               robot: Optional[str] = None):
     """The first (or the named) skill of a library file as a CompiledSkill."""
-    skills = load_library(name, body_type, extra_param_files)
+    skills = load_library(name, body_type, extra_param_files, robot)
     if which is None:
         return next(iter(skills.values()))
     return skills[which]

@@ -29,6 +29,7 @@ import numpy as np
 
 from .compiler import CompiledSkill
 from .joints import joint_limits
+from .tables import NAO, JointTable
 
 END_TOLERANCE = 1e-4  # a keyframe ends when elapsed >= wait - 1e-4 s
 DEFAULT_DT = 0.02
@@ -57,29 +58,36 @@ def _apply(targets, scales, am, v, sm, sv, lo, hi):
     return t, s
 
 
-def _limits(n, body_type):
-    lo, hi = joint_limits(body_type if body_type is not None else (4 if n > 22 else 0))
+def _limits(n, body_type, table: JointTable = NAO):
+    """Joint limits of the first n joints: the Nao's by body type, else the table's."""
+    if table is NAO:
+        lo, hi = joint_limits(body_type if body_type is not None else (4 if n > 22 else 0))
+    else:
+        lo, hi = table.limits()
     return jnp.asarray(lo[:n], jnp.float32), jnp.asarray(hi[:n], jnp.float32)
 
 
 def init(skill: CompiledSkill, theta=None, q0=None, *, n_joints: Optional[int] = None,
          body_type: Optional[int] = None) -> SkillState:
     """Start a skill: tables from theta (the skill's parameter vector; defaults if None),
-    running targets from q0 (current joint angles, rad; the skill's initial pose if None)."""
+    running targets from q0 (current joint angles, rad; the skill's initial pose if None).
+    Joint order and limits are those of the skill's table (the Nao's unless compiled for
+    another robot); body_type only matters on the Nao."""
     theta = jnp.asarray(skill.defaults if theta is None else theta, jnp.float32)
-    n = n_joints or (q0.shape[-1] if q0 is not None else 22)
+    n = n_joints or (q0.shape[-1] if q0 is not None else skill.table.n_default)
     tab = skill.tables(theta)
     am = jnp.asarray(skill.abs_mask[:, :n])
     sm = jnp.asarray(skill.scale_mask[:, :n])
     return _start(am, tab.targets[:, :n], sm, tab.scales[:, :n], tab.waits,
-                  jnp.int32(skill.n_keyframes), q0, n, body_type)
+                  jnp.int32(skill.n_keyframes), q0, n, body_type, skill.table)
 
 
-def _start(am, v, sm, sv, waits, nk, q0, n, body_type):
+def _start(am, v, sm, sv, waits, nk, q0, n, body_type, table: JointTable = NAO):
     from .compiler import INITIAL_POSE
 
-    lo, hi = _limits(n, body_type)
-    q0 = jnp.asarray(INITIAL_POSE[:n] if q0 is None else q0, jnp.float32)
+    lo, hi = _limits(n, body_type, table)
+    pose = INITIAL_POSE if table is NAO else table.initial_pose()
+    q0 = jnp.asarray(pose[:n] if q0 is None else q0, jnp.float32)
     t, s = _apply(q0, jnp.ones(n, jnp.float32), am[0], v[0], sm[0], sv[0], lo, hi)
     return SkillState(
         keyframe=jnp.int32(0), elapsed=jnp.float32(0.0), done=jnp.bool_(False),
@@ -124,7 +132,7 @@ def chain_select(state: SkillState, skill_targets, next_targets):
 
 
 def run_open_loop(skill: CompiledSkill, theta=None, q0=None, n_cycles: Optional[int] = None,
-                  dt: float = DEFAULT_DT, n_joints: int = 22):
+                  dt: float = DEFAULT_DT, n_joints: Optional[int] = None):
     """Targets over time without physics (lax.scan): ((T, n) targets, (T, n) scales, (T,) done).
 
     Targets do not depend on sensors once a skill has started, so this is the whole skill;
@@ -132,10 +140,11 @@ def run_open_loop(skill: CompiledSkill, theta=None, q0=None, n_cycles: Optional[
     if n_cycles is None:  # long enough for the default parameters
         n_cycles = int(round(skill.duration(None, dt) / dt)) + 1
     theta = jnp.asarray(skill.defaults if theta is None else theta, jnp.float32)
+    n_joints = n_joints or skill.table.n_default
     if q0 is None:
         from .compiler import INITIAL_POSE
 
-        q0 = INITIAL_POSE[:n_joints]
+        q0 = (INITIAL_POSE if skill.table is NAO else skill.table.initial_pose())[:n_joints]
     return _open_loop_fn(skill, int(n_cycles), int(n_joints), float(dt))(
         theta, jnp.asarray(q0, jnp.float32))
 
@@ -174,6 +183,9 @@ class SkillBank:
 
     def __init__(self, skills: Sequence[CompiledSkill]):
         self.skills = tuple(skills)
+        self.table = self.skills[0].table
+        if any(s.table is not self.table for s in self.skills):
+            raise ValueError("a SkillBank holds skills of one robot")
         self.k_max = max(s.n_keyframes for s in self.skills)
         self.names = tuple(s.name for s in self.skills)
 
@@ -201,7 +213,7 @@ class SkillBank:
         stacked = [jnp.stack(x) for x in zip(*parts)]
         am, v, sm, sv, w = (x[which] for x in stacked)
         nk = jnp.asarray(np.array([s.n_keyframes for s in self.skills], np.int32))[which]
-        return _start(am, v, sm, sv, w, nk, q0, n, body_type)
+        return _start(am, v, sm, sv, w, nk, q0, n, body_type, self.table)
 
     def default_thetas(self):
         return tuple(jnp.asarray(s.defaults, jnp.float32) for s in self.skills)

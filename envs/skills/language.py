@@ -40,44 +40,22 @@ import dataclasses
 from dataclasses import dataclass, field
 from typing import Optional, Union
 
+from .tables import NAO, NAO_JOINT_OF, JointTable
+
 # ----------------------------------------------------------------------------------------
 # Effectors, limb groups, mirroring
 # ----------------------------------------------------------------------------------------
 
+# The Nao's vocabulary (the default table; envs.skills.tables holds every robot's).
 # Effector name -> perceptor / model joint name (envs.nao.constants order).
-EFFECTORS = {
-    "EFF_H1": "hj1", "EFF_H2": "hj2",
-    **{f"EFF_LA{i}": f"laj{i}" for i in range(1, 5)},
-    **{f"EFF_RA{i}": f"raj{i}" for i in range(1, 5)},
-    **{f"EFF_LL{i}": f"llj{i}" for i in range(1, 8)},
-    **{f"EFF_RL{i}": f"rlj{i}" for i in range(1, 8)},
-}
-
-LIMB_GROUPS = {
-    "HEAD": ("EFF_H1", "EFF_H2"),
-    "ARM_LEFT": tuple(f"EFF_LA{i}" for i in range(1, 5)),
-    "ARM_RIGHT": tuple(f"EFF_RA{i}" for i in range(1, 5)),
-    "LEG_LEFT": tuple(f"EFF_LL{i}" for i in range(1, 8)),
-    "LEG_RIGHT": tuple(f"EFF_RL{i}" for i in range(1, 8)),
-}
-
-# Mirroring: left <-> right, and these joints change sign (shoulder roll, elbow yaw and
-# roll, hip roll, ankle roll), as in the original release. Hip yaw-pitch keeps its sign: the
-# two hip axes are already mirror images in the model. Head joints are left as they are.
-_NEGATED_ON_MIRROR = {
-    f"EFF_{s}{i}" for s in ("LA", "RA") for i in (2, 3, 4)
-} | {f"EFF_{s}{i}" for s in ("LL", "RL") for i in (2, 6)}
+EFFECTORS = dict(NAO_JOINT_OF)
+LIMB_GROUPS = dict(NAO.groups)
 
 
-def mirror_effector(eff: str) -> tuple[str, bool]:
-    """(mirrored effector name, whether its value changes sign)."""
-    if eff.startswith("EFF_L"):
-        other = "EFF_R" + eff[5:]
-    elif eff.startswith("EFF_R"):
-        other = "EFF_L" + eff[5:]
-    else:
-        other = eff
-    return other, eff in _NEGATED_ON_MIRROR
+def mirror_effector(eff: str, table: Optional[JointTable] = None) -> tuple[str, bool]:
+    """(mirrored effector name, whether its value changes sign) on the table's robot."""
+    table = table or NAO
+    return table.mirror.get(eff, eff), eff in table.negated
 
 
 def mirror_group(group: str) -> str:
@@ -237,6 +215,7 @@ class SkillFile:
 
     items: tuple
     path: str = field(default="<string>", compare=False)
+    table: Optional[JointTable] = field(default=None, compare=False, repr=False)  # None: NAO
 
     @property
     def params(self) -> dict:
@@ -249,7 +228,7 @@ class SkillFile:
             if isinstance(it, Skill):
                 out[it.name] = it
             elif isinstance(it, Reflect):
-                out[it.target] = mirror_skill(out[it.source], it.target)
+                out[it.target] = mirror_skill(out[it.source], it.target, self.table)
         return out
 
 
@@ -364,9 +343,10 @@ _UNSUPPORTED = {
 
 
 class _Parser:
-    def __init__(self, tokens):
+    def __init__(self, tokens, table: Optional[JointTable] = None):
         self.toks = tokens
         self.i = 0
+        self.table = table or NAO
 
     # -- helpers --
     @property
@@ -485,7 +465,7 @@ class _Parser:
                 raise SkillSyntaxError(t.loc, f"{t.text} without a matching start")
             else:
                 self.error("PARAM, STARTSKILL or REFLECTSKILL")
-        return SkillFile(tuple(items), path)
+        return SkillFile(tuple(items), path, None if self.table is NAO else self.table)
 
     def param_decl(self) -> ParamDecl:
         start = self.advance()
@@ -577,46 +557,55 @@ class _Parser:
                 check_wait(e, evaluate(e))
             self.expect_word("end", "after the wait time")
             return Wait(e, loc=kw.loc)
+        groups_known, effs, hint = self.table.groups, self.table.index, self.table.hint
         if name == "reset":
             groups = []
             while not self.is_word("end"):
                 t = self.tok
-                if t.kind == "word" and t.text in LIMB_GROUPS:
+                if t.kind == "word" and t.text in groups_known:
                     groups.append(self.advance().text)
                 else:
                     self.error(
-                        "a limb group (" + ", ".join(LIMB_GROUPS) + ")"
+                        "a limb group (" + ", ".join(groups_known) + ")"
                         + (" or 'end'" if groups else "")
                     )
             if not groups:
-                self.error("a limb group (" + ", ".join(LIMB_GROUPS) + ")")
+                self.error("a limb group (" + ", ".join(groups_known) + ")")
             self.advance()
             return Reset(tuple(groups), loc=kw.loc)
         pairs = []
         while not self.is_word("end"):
             t = self.tok
-            if t.kind == "word" and t.text in EFFECTORS:
+            if t.kind == "word" and t.text in effs:
                 self.advance()
                 pairs.append((t.text, self.expr()))
-            elif t.kind == "word" and t.text.upper() in EFFECTORS:
-                raise SkillSyntaxError(t.loc, f"unknown joint '{t.text}' (did you mean {t.text.upper()}?)")
+            elif t.kind == "word" and _case_match(t.text, effs):
+                raise SkillSyntaxError(t.loc, f"unknown joint '{t.text}' (did you mean "
+                                       f"{_case_match(t.text, effs)}?)")
             else:
-                self.error("a joint name (EFF_H1, EFF_LA1 ... EFF_RL7)" + (" or 'end'" if pairs else ""))
+                self.error(f"a joint name ({hint})" + (" or 'end'" if pairs else ""))
         if not pairs:
-            self.error("a joint name (EFF_H1, EFF_LA1 ... EFF_RL7)")
+            self.error(f"a joint name ({hint})")
         self.advance()
         cls = {"settar": SetTarget, "inctar": IncTarget, "setscale": SetScale}[name]
         return cls(tuple(pairs), loc=kw.loc)
 
 
-def parse(text: str, path: str = "<string>") -> SkillFile:
-    """Parse skill-file text into a :class:`SkillFile`."""
-    return _Parser(tokenize(text, path)).file(path)
+def _case_match(word: str, names) -> Optional[str]:
+    """The effector name that `word` spells in another case, if any."""
+    low = word.lower()
+    return next((n for n in names if n.lower() == low), None)
 
 
-def parse_file(path) -> SkillFile:
+def parse(text: str, path: str = "<string>", table: Optional[JointTable] = None) -> SkillFile:
+    """Parse skill-file text into a :class:`SkillFile`; effector names and limb groups are
+    those of ``table`` (envs.skills.tables; None: the Nao's)."""
+    return _Parser(tokenize(text, path), table).file(path)
+
+
+def parse_file(path, table: Optional[JointTable] = None) -> SkillFile:
     with open(path, encoding="utf-8") as f:
-        return parse(f.read(), str(path))
+        return parse(f.read(), str(path), table)
 
 
 def parse_expression(text: str, path: str = "<expr>") -> Expr:
@@ -702,28 +691,29 @@ def negate(e: Expr) -> Expr:
 # ----------------------------------------------------------------------------------------
 
 
-def _mirror_pairs(pairs, negate_values=True):
+def _mirror_pairs(pairs, negate_values=True, table=None):
     out = []
     for eff, e in pairs:
-        other, neg = mirror_effector(eff)
+        other, neg = mirror_effector(eff, table)
         out.append((other, negate(e) if (neg and negate_values) else e))
     return tuple(out)
 
 
-def mirror_macro(m: Macro) -> Macro:
+def mirror_macro(m: Macro, table: Optional[JointTable] = None) -> Macro:
     if isinstance(m, (SetTarget, IncTarget)):
-        return dataclasses.replace(m, pairs=_mirror_pairs(m.pairs))
+        return dataclasses.replace(m, pairs=_mirror_pairs(m.pairs, table=table))
     if isinstance(m, SetScale):  # scales are magnitudes: swap sides, keep the sign
-        return dataclasses.replace(m, pairs=_mirror_pairs(m.pairs, negate_values=False))
+        return dataclasses.replace(m, pairs=_mirror_pairs(m.pairs, False, table))
     if isinstance(m, Reset):
         return dataclasses.replace(m, groups=tuple(mirror_group(g) for g in m.groups))
     return m
 
 
-def mirror_skill(skill: Skill, name: str) -> Skill:
-    """The left/right mirror image of a skill, under a new name, with the same parameters."""
+def mirror_skill(skill: Skill, name: str, table: Optional[JointTable] = None) -> Skill:
+    """The left/right mirror image of a skill, under a new name, with the same parameters
+    (effectors mirrored by the table's rule; None: the Nao's)."""
     kfs = tuple(
-        dataclasses.replace(k, macros=tuple(mirror_macro(m) for m in k.macros))
+        dataclasses.replace(k, macros=tuple(mirror_macro(m, table) for m in k.macros))
         for k in skill.keyframes
     )
     bp = skill.ballpose
