@@ -145,3 +145,15 @@ def test_t1_getup_stands_up_within_the_window(name, down):
 
     g = BS.measure_getup("T1", name, down, hold=GETUP_WINDOW)
     assert g["getup_time"] is not None and g["getup_time"] <= GETUP_WINDOW, g["getup_time"]
+
+
+def test_robot_line_selects_the_table_and_survives_printing():
+    text = "ROBOT T1\n" + T1_TEXT.format("lle1")
+    f = L.parse(text)
+    assert f.table is TB.booster_table("T1")
+    again = L.parse(L.format_file(f))
+    assert again == f and again.table is f.table
+    with pytest.raises(L.SkillSyntaxError, match="x.skl:1:7: unknown robot T9"):
+        L.parse("ROBOT T9\n", "x.skl")
+    with pytest.raises(L.SkillSyntaxError, match="ROBOT must be the first"):
+        L.parse(T1_TEXT.format("EFF_H1") + "ROBOT T1\n")

@@ -1,6 +1,8 @@
 """The skill description language: tokenizer, parser, syntax tree, printer and mirroring.
 
-A skill file is a sequence of parameter declarations, skills and reflections::
+A skill file is a sequence of parameter declarations, skills and reflections, optionally
+after a first line ``ROBOT NAO|T1|K1`` naming the robot whose effector names it uses (the
+joint tables of envs.skills.tables; the default is the Nao, whose names are shown here)::
 
     # comments run to the end of the line
     PARAM $kick_knee lower -120 upper 0 scale 5     # bounds and search scale of a parameter
@@ -40,7 +42,7 @@ import dataclasses
 from dataclasses import dataclass, field
 from typing import Optional, Union
 
-from .tables import NAO, NAO_JOINT_OF, JointTable
+from .tables import NAO, NAO_JOINT_OF, JointTable, table_for
 
 # ----------------------------------------------------------------------------------------
 # Effectors, limb groups, mirroring
@@ -429,6 +431,13 @@ class _Parser:
     def file(self, path) -> SkillFile:
         items, names = [], {}
         params = {}
+        if self.is_word("ROBOT"):  # optional first line: the robot whose effectors follow
+            self.advance()
+            t = self.expect_name("a robot name (NAO, T1, K1) after ROBOT")
+            try:
+                self.table = table_for(t.text)
+            except ValueError:
+                raise SkillSyntaxError(t.loc, f"unknown robot {t.text}: expected NAO, T1 or K1") from None
         while self.tok.kind != "eof":
             t = self.tok
             if self.is_word("PARAM"):
@@ -463,6 +472,8 @@ class _Parser:
                 raise SkillSyntaxError(t.loc, "STARTSTATE outside a skill: expected STARTSKILL first")
             elif self.is_word("ENDSKILL", "ENDSTATE"):
                 raise SkillSyntaxError(t.loc, f"{t.text} without a matching start")
+            elif self.is_word("ROBOT"):
+                raise SkillSyntaxError(t.loc, "ROBOT must be the first statement of the file")
             else:
                 self.error("PARAM, STARTSKILL or REFLECTSKILL")
         return SkillFile(tuple(items), path, None if self.table is NAO else self.table)
@@ -786,7 +797,7 @@ def format_skill(s: Skill) -> str:
 
 
 def format_file(f: SkillFile) -> str:
-    out = []
+    out = [] if f.table is None else [f"ROBOT {f.table.name}"]
     for it in f.items:
         if isinstance(it, ParamDecl):
             out.append(
