@@ -132,19 +132,23 @@ LEG_JOINTS = (
 )
 
 
-def _torso_body_id(m) -> int:
+def _torso_body_id(m, joint: str = "llj1") -> int:
+    """The root body (child of the world) of the tree holding hinge ``joint``."""
     import mujoco
 
-    jid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, "llj1")
+    jid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, joint)
+    if jid < 0:
+        raise ValueError(f"model has no joint {joint!r}")
     b = int(m.jnt_bodyid[jid])
     while int(m.body_parentid[b]) != 0:
         b = int(m.body_parentid[b])
     return b
 
 
-def _zero_pose_frames(m):
-    """MjData after kinematics at the zero pose with the torso at the origin, and the torso
-    pose (pos, rot) used to express world quantities in the torso frame."""
+def zero_pose_frames(m, joint: str = "llj1"):
+    """MjData after kinematics at the zero pose with the torso at the origin, the torso
+    pose (pos, rot) used to express world quantities in the torso frame and the torso body
+    id (the root of the tree holding hinge ``joint``)."""
     import mujoco
 
     d = mujoco.MjData(m)
@@ -156,13 +160,13 @@ def _zero_pose_frames(m):
         elif m.jnt_type[j] == mujoco.mjtJoint.mjJNT_BALL:
             d.qpos[m.jnt_qposadr[j]] = 1.0
     mujoco.mj_kinematics(m, d)
-    tb = _torso_body_id(m)
+    tb = _torso_body_id(m, joint)
     return d, d.xpos[tb].copy(), d.xmat[tb].reshape(3, 3).copy(), tb
 
 
-def _sole_depth(m, d, body_ids, point, rot):
+def sole_depth(m, d, body_ids, point, rot, origin=None):
     """Distance from ``point`` straight down to the lowest point of the collision geoms of
-    ``body_ids`` (in the torso frame given by rot)."""
+    ``body_ids`` (in the torso frame given by rot and origin, default the Nao torso's)."""
     import mujoco
 
     lowest = np.inf
@@ -172,7 +176,8 @@ def _sole_depth(m, d, body_ids, point, rot):
             continue
         if m.geom_contype[g] == 0 and m.geom_conaffinity[g] == 0 and g not in paired:
             continue
-        gpos = rot.T @ (d.geom_xpos[g] - d.xpos[_torso_body_id(m)])
+        org = d.xpos[_torso_body_id(m)] if origin is None else origin
+        gpos = rot.T @ (d.geom_xpos[g] - org)
         gmat = rot.T @ d.geom_xmat[g].reshape(3, 3)
         size = m.geom_size[g]
         t = int(m.geom_type[g])
@@ -200,7 +205,7 @@ def geometry_from_model(m) -> LegGeometry:
     """
     import mujoco
 
-    d, tpos, trot, tb = _zero_pose_frames(m)
+    d, tpos, trot, _ = zero_pose_frames(m)
     hip, lt, ls, lr, lf, a1, signs, lower, upper = [], [], [], [], [], [], [], [], []
     for names in LEG_JOINTS:
         ids = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n) for n in names]
@@ -214,7 +219,7 @@ def geometry_from_model(m) -> LegGeometry:
                 raise ValueError(f"hip joints {names[:3]} do not share a pivot")
         foot_body = int(m.jnt_bodyid[ids[5]])
         feet = {foot_body} | {b for b in range(m.nbody) if int(m.body_parentid[b]) == foot_body}
-        depth = _sole_depth(m, d, feet, anc[5], trot)
+        depth = sole_depth(m, d, feet, anc[5], trot, tpos)
         hip.append(H)
         lt.append(anc[3] - anc[2])
         ls.append(anc[4] - anc[3])
@@ -373,10 +378,11 @@ class BodyTreeFK:
 
     @classmethod
     def from_model(cls, m, joint_names):
-        """Bodies below the torso (root body with the free joint) of MuJoCo model ``m``."""
+        """Bodies below the torso (root body with the free joint) of MuJoCo model ``m``;
+        the torso is the root of the tree holding ``joint_names[0]``."""
         import mujoco
 
-        tb = _torso_body_id(m)
+        tb = _torso_body_id(m, joint_names[0])
         bodies = [tb] + [b for b in range(m.nbody) if b != tb and _descends(m, b, tb)]
         index = {b: i for i, b in enumerate(bodies)}
         qidx = {mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n): i
