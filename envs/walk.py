@@ -2,6 +2,8 @@
 
     engine = WalkEngine.for_body_type(0)            # geometry + COM model of envs.nao
     params = load_walk_params(0, "default")         # WalkParams, one registry block
+    engine = WalkEngine.for_robot("T1")             # or a Booster (envs.booster.walk)
+    params = load_walk_params("T1")                 # envs/walk_params/t1.txt
     state = engine.init()
     state, targets = engine.step(params, state, command, sensors)   # one 20 ms cycle
 
@@ -108,9 +110,10 @@ SET_PREFIXES = {"default": "utwalk_", "sprint": "sprint_", "positioning": "pos_"
 PARAM_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "walk_params")
 
 
-def param_names(body_type: int) -> tuple:
-    """The walk block's parameter names for a body type (type 4 adds the toe terms)."""
-    return ALL_PARAM_NAMES if int(body_type) == 4 else WALK_PARAM_NAMES
+def param_names(body_type: int | str) -> tuple:
+    """The walk block's parameter names for a Nao body type (type 4 adds the toe terms) or a
+    robot name ("T1", "K1": no toes)."""
+    return ALL_PARAM_NAMES if body_type == 4 else WALK_PARAM_NAMES
 
 
 @struct.dataclass
@@ -234,7 +237,8 @@ class WalkConfig:
     imu_gain: float = 0.05  # per cycle pull of the gyro integral toward the accelerometer
     max_tilt_correction: float = 0.35  # rad
     max_arm_offset: float = 30.0  # deg
-    # walking arm pose (deg): shoulder pitch, shoulder roll, elbow yaw, elbow roll (left)
+    # the Nao's walking arm pose (deg): shoulder pitch, shoulder roll, elbow yaw, elbow roll
+    # (left); other robots take theirs from their RobotSpec
     arm_pose: tuple = (-80.0, 15.0, -70.0, -15.0)
     y_sep: float | None = None  # foot separation (m); None = the hip pivot spacing
     # Servo lead (s): the targets sent are q_d + lead * dq_d/dt. The agent-side P law
@@ -246,51 +250,109 @@ class WalkConfig:
 
 
 # ------------------------------------------------------------------------------------------
-class WalkEngine:
-    """Kinematic constants of one body type and the pure step function."""
+@dataclasses.dataclass(frozen=True)
+class RobotSpec:
+    """What the engine needs to know about a robot beyond the kinematics of its model.
 
-    def __init__(self, body_type: int, geom: ik.LegGeometry, com_fk: ik.BodyTreeFK | None,
-                 joint_range: np.ndarray, config: WalkConfig = WalkConfig()):
-        self.body_type = int(body_type)
+    joints: the engine's joint names, in the order of sensed angles and targets; mjcf: the
+    model's hinge names in the same order. legs: ((left 6), (right 6)) names from ``joints``
+    in IK chain order; left_arm / right_arm: 4 names each, shoulder pitch and roll first
+    (the COM-error arm feedback moves those two). arm_pose: the left arm's walking angles
+    (deg); the right arm's are arm_mirror * arm_pose. stand: {name: rad} of the leg joints
+    in the reference stand for the COM (others 0, arms at arm_pose). toes: toe joints
+    (body type 4). params: the walk parameter file's key (body type or robot name).
+    """
+
+    name: str
+    joints: tuple
+    mjcf: tuple
+    legs: tuple
+    left_arm: tuple
+    right_arm: tuple
+    arm_pose: tuple
+    arm_mirror: tuple
+    stand: Mapping
+    toes: tuple = ()
+    params: int | str = 0
+
+
+def nao_spec(body_type: int, arm_pose: tuple = (-80.0, 15.0, -70.0, -15.0)) -> RobotSpec:
+    """A Nao body type (envs.nao.constants): the release's names, stand and arm pose."""
+    bt = int(body_type)
+    names = C.joint_names(bt)
+    stand = C.stand_pose_deg(bt)
+    return RobotSpec(
+        name=f"nao{bt}", joints=names, mjcf=names, legs=ik.LEG_JOINTS,
+        left_arm=tuple(C.LEFT_ARM_JOINTS), right_arm=tuple(C.RIGHT_ARM_JOINTS),
+        arm_pose=tuple(arm_pose), arm_mirror=(1.0, -1.0, -1.0, -1.0),
+        stand={n: float(np.deg2rad(stand[n])) for n in names if n[1:3] == "lj"},
+        toes=tuple(C.TOE_JOINTS) if bt == 4 else (), params=bt)
+
+
+class WalkEngine:
+    """Kinematic constants of one robot and the pure step function.
+
+    ``spec`` is a RobotSpec (or a Nao body type); ``geom`` a leg geometry whose ``hip``
+    (2,3) are the hip pivots and which ``legs_ik(geom, targets (2,3), rotations (2,3,3))``
+    solves: envs.ik for the Nao, envs.booster.legs for the T1 and K1.
+    """
+
+    def __init__(self, spec, geom, com_fk: ik.BodyTreeFK | None, joint_range: np.ndarray,
+                 config: WalkConfig = WalkConfig(), legs_ik=ik.legs_ik):
+        if not isinstance(spec, RobotSpec):
+            spec = nao_spec(spec, config.arm_pose)
+        self.spec = spec
+        self.body_type = spec.params if isinstance(spec.params, int) else None
         self.geom = geom
+        self.legs_ik = legs_ik
         self.com_fk = com_fk
         self.cfg = config
-        self.names = C.joint_names(self.body_type)
+        self.names = tuple(spec.joints)
         self.n_joints = len(self.names)
         idx = {n: i for i, n in enumerate(self.names)}
-        self.leg_idx = np.array([[idx[n] for n in ik.LEG_JOINTS[s]] for s in (0, 1)])
-        self.larm_idx = np.array([idx[n] for n in C.LEFT_ARM_JOINTS])
-        self.rarm_idx = np.array([idx[n] for n in C.RIGHT_ARM_JOINTS])
-        self.toe_idx = np.array([idx[n] for n in C.TOE_JOINTS]) if self.body_type == 4 else None
+        self.leg_idx = np.array([[idx[n] for n in spec.legs[s]] for s in (0, 1)])
+        self.larm_idx = np.array([idx[n] for n in spec.left_arm])
+        self.rarm_idx = np.array([idx[n] for n in spec.right_arm])
+        self.toe_idx = np.array([idx[n] for n in spec.toes]) if spec.toes else None
+        self.arm_pose = np.asarray(spec.arm_pose, np.float64)
+        self.arm_mirror = np.asarray(spec.arm_mirror, np.float64)
         self.joint_range = np.asarray(joint_range, np.float64)
         hip = np.asarray(geom.hip)
         self.hip_center = 0.5 * (hip[0] + hip[1])
         self.y_sep = float(config.y_sep if config.y_sep is not None else hip[0, 1] - hip[1, 1])
-        # COM at a reference standing pose (legs bent as in the release's stand pose)
+        # COM at the reference standing pose (legs bent as in the robot's stand pose)
         self._c_stand = np.zeros(3)
         if com_fk is not None:
-            q0 = np.zeros(self.n_joints)
-            stand = C.stand_pose_deg(self.body_type)
-            for i, n in enumerate(self.names):
-                q0[i] = np.deg2rad(stand[n]) if n[1:3] == "lj" else 0.0
-            q0[self.larm_idx] = np.deg2rad(config.arm_pose)
-            q0[self.rarm_idx] = np.deg2rad(np.array(config.arm_pose) * [1, -1, -1, -1])
+            q0 = np.array([spec.stand.get(n, 0.0) for n in self.names])
+            q0[self.larm_idx] = np.deg2rad(self.arm_pose)
+            q0[self.rarm_idx] = np.deg2rad(self.arm_pose * self.arm_mirror)
             self._c_stand = np.asarray(com_fk.com(jnp.asarray(q0))) - self.hip_center
 
     # -- construction ------------------------------------------------------------------
     @classmethod
-    def from_model(cls, m, body_type: int, config: WalkConfig = WalkConfig()) -> "WalkEngine":
-        """From a MuJoCo model of one Nao (``envs.nao.model.build_model``)."""
+    def from_model(cls, m, body_type: int | None = None, config: WalkConfig = WalkConfig(),
+                   robot: str | None = None) -> WalkEngine:
+        """From a MuJoCo model of one Nao (``envs.nao.model.build_model``, give
+        ``body_type``) or of a Booster (``envs.booster.model.build_model``, give
+        ``robot="T1"|"K1"``): leg geometry, COM tree and joint ranges read from ``m``."""
         import mujoco
 
-        names = C.joint_names(body_type)
-        geom = ik.geometry_from_model(m)
-        fk = ik.BodyTreeFK.from_model(m, names)
-        rng = np.zeros((len(names), 2))
-        for i, n in enumerate(names):
-            j = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n)
-            rng[i] = m.jnt_range[j]
-        return cls(body_type, geom, fk, rng, config)
+        if robot is not None:
+            from envs.booster import legs
+            from envs.booster import walk as bwalk
+
+            spec = bwalk.robot_spec(robot)
+            geom, solve = legs.geometry_from_model(m, robot), legs.legs_ik
+        elif body_type is not None:
+            spec = nao_spec(body_type, config.arm_pose)
+            geom, solve = ik.geometry_from_model(m), ik.legs_ik
+        else:
+            raise ValueError("from_model needs body_type (Nao) or robot (T1, K1)")
+        fk = ik.BodyTreeFK.from_model(m, spec.mjcf)
+        rng = np.zeros((len(spec.mjcf), 2))
+        for i, n in enumerate(spec.mjcf):
+            rng[i] = m.jnt_range[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n)]
+        return cls(spec, geom, fk, rng, config, solve)
 
     @classmethod
     def for_body_type(cls, body_type: int, config: WalkConfig = WalkConfig()) -> "WalkEngine":
@@ -298,6 +360,13 @@ class WalkEngine:
         from envs.nao.model import build_model
 
         return cls.from_model(build_model(body_type, with_ball=False), body_type, config)
+
+    @classmethod
+    def for_robot(cls, robot: str, config: WalkConfig = WalkConfig()) -> WalkEngine:
+        """Built from ``envs.booster.model.build_model(robot)`` ("T1" or "K1")."""
+        from envs.booster.model import build_model
+
+        return cls.from_model(build_model(robot), config=config, robot=robot)
 
     @classmethod
     def from_facts(cls, body_type: int, config: WalkConfig = WalkConfig()) -> "WalkEngine":
@@ -514,7 +583,7 @@ def _step(eng: WalkEngine, p: WalkParams, s: WalkState, command, sensors):
     c_off = c_stand + gain_c * (c_now - c_stand)
     c_off = c_off.at[2].add(-c_stand[2])  # z: only the deviation
     pos, rot, _ = _feet(eng, p, s, t, k, c_off, imu)
-    legs = ik.legs_ik(eng.geom, pos, rot)
+    legs = eng.legs_ik(eng.geom, pos, rot)
 
     # type 4 toes and the extra ankle term
     u_leg = jnp.where(jnp.array([s.swing > 0, s.swing < 0]), 0.5 * t, 0.5 + 0.5 * t)
@@ -529,11 +598,10 @@ def _step(eng: WalkEngine, p: WalkParams, s: WalkState, command, sensors):
     lim = cfg.max_arm_offset
     ax = jnp.clip(p.pid_arm_x * err_avg[0] / mm, -lim, lim)
     ay = jnp.clip(p.pid_arm_y * err_avg[1] / mm, -lim, lim)
-    a0 = cfg.arm_pose
-    larm = jnp.deg2rad(jnp.stack([a0[0] + ax, a0[1] + ay, jnp.asarray(a0[2], f32),
-                                  jnp.asarray(a0[3], f32)]))
-    rarm = jnp.deg2rad(jnp.stack([a0[0] + ax, -a0[1] + ay, jnp.asarray(-a0[2], f32),
-                                  jnp.asarray(-a0[3], f32)]))
+    a0 = jnp.asarray(eng.arm_pose, f32)
+    fb = jnp.stack([ax, ay, jnp.zeros_like(ax), jnp.zeros_like(ax)])
+    larm = jnp.deg2rad(a0 + fb)
+    rarm = jnp.deg2rad(a0 * jnp.asarray(eng.arm_mirror, f32) + fb)
 
     out = jnp.zeros(eng.n_joints, f32)
     out = out.at[eng.leg_idx[0]].set(legs[0]).at[eng.leg_idx[1]].set(legs[1])
@@ -563,7 +631,10 @@ def _read_param_file(path) -> dict:
     return {line.name: line.value for line in read_param_lines(path)}
 
 
-def param_file(body_type: int) -> str:
+def param_file(body_type: int | str) -> str:
+    """envs/walk_params/typeN.txt for a Nao body type, <robot>.txt (t1, k1) for a name."""
+    if isinstance(body_type, str):
+        return os.path.join(PARAM_DIR, f"{body_type.lower()}.txt")
     return os.path.join(PARAM_DIR, f"type{int(body_type)}.txt")
 
 
