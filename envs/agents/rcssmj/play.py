@@ -1,27 +1,44 @@
 """``scripts/play.py``: play one robot on a running rcssservermj.
 
-Today this holds the stand (the built-in pose, or ``<params>/<model>_stand.txt``): no T1/K1
-walk, getup or kick exists in this repository yet. The summary line reports cycles, the
-loop's cycles per wall second, and the torso at the end (ground truth from the perceptions).
+``--skill`` picks the behaviour (``envs.agents.rcssmj.policies.load_player``): ``stand``
+(the built-in pose, or ``<params>/<model>_stand.txt``), ``walk`` (the walk engine at
+``--walk VX VY VTH``; set ``envs/walk_params/<robot>.txt`` or ``<params>/<model>_walk.txt``),
+``getup`` (stand, and get up when lying), ``kick`` (the kick once from where the robot
+stands, then stand; ``<params>/<model>_kick.params``). With every skill a robot that lies
+for 0.5 s runs the getup for its side (``<params>/<model>_getup_front.params``,
+``..._getup_back.params``) unless ``--no-getup``. Policies are built (and jit-compiled)
+before connecting: the server drops an agent that is silent for 5 s in sync modes.
+The summary reports cycles, the loop's cycles per wall second, the torso at the start and
+the end (ground truth from the perceptions), the distance between them and the getups run.
 """
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 
 from envs.agents.rcssmj.client import AgentClient
 from envs.agents.rcssmj.errors import ProtocolError
 from envs.agents.rcssmj.perception import is_lying
-from envs.agents.rcssmj.policies import load_policy
+from envs.agents.rcssmj.policies import SKILLS, load_player
 from envs.agents.rcssmj.robots import ROBOTS, robot_spec
 
 
 def parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
-        prog="play.py", description="Play one robot on a running rcssservermj (holds the "
-        "stand today: no T1/K1 walk, getup or kick exists in this repository yet).")
+        prog="play.py", description="Play one robot on a running rcssservermj: stand, walk, "
+        "get up or kick, from learned parameter files where --params has them.")
     p.add_argument("--robot", default="T1", choices=sorted(ROBOTS))
-    p.add_argument("--params", default=None, help="folder of learned parameter files")
+    p.add_argument("--params", default=None,
+                   help="folder of parameter files: <model>_stand.txt, <model>_walk.txt, "
+                        "<model lower>_getup_front.params, ..._getup_back.params, "
+                        "..._kick.params (each optional; missing: the built-in / library one)")
+    p.add_argument("--skill", default="stand", choices=SKILLS)
+    p.add_argument("--walk", nargs=3, type=float, default=(0.3, 0.0, 0.0),
+                   metavar=("VX", "VY", "VTH"),
+                   help="walk request: m/s forward, m/s left, rad/s (default 0.3 0 0)")
+    p.add_argument("--kick-foot", default="left", choices=("left", "right"))
+    p.add_argument("--no-getup", action="store_true", help="do not get up after a fall")
     p.add_argument("--host", default="127.0.0.1")
     p.add_argument("--port", type=int, default=60000, help="the server's agent port")
     p.add_argument("--team", default="oll")
@@ -37,17 +54,22 @@ def parser() -> argparse.ArgumentParser:
 
 def play(args) -> dict:
     robot = robot_spec(args.robot)
-    policy = load_policy(robot, args.params)
+    player = load_player(robot, args.params, args.skill, tuple(args.walk), args.kick_foot,
+                         getups=not args.no_getup)
     with AgentClient(robot, args.host, args.port, args.team, args.unum, args.timeout) as ag:
         first = ag.wait_first_perception()
-        stats = ag.run(policy, cycles=args.cycles)
+        stats = ag.run(player, cycles=args.cycles)
         last = ag.last
+    p0, p1 = first.torso_pos, last.torso_pos
+    moved = (None if p0 is None or p1 is None
+             else round(math.hypot(p1[0] - p0[0], p1[1] - p0[1]), 3))
     return {
-        "robot": robot.model, "policy": policy.source, "cycles": stats.cycles,
-        "cycles_per_s": round(stats.cycles_per_s, 1),
+        "robot": robot.model, "skill": args.skill, "policy": player.source,
+        "cycles": stats.cycles, "cycles_per_s": round(stats.cycles_per_s, 1),
         "sim_seconds": round((stats.sim_end or first.time) - first.time, 2),
-        "play_mode": last.play_mode, "torso_pos": last.torso_pos,
-        "lying": is_lying(last, min_height=robot.lying_height),
+        "play_mode": last.play_mode, "start_torso_pos": p0, "torso_pos": p1,
+        "moved_m": moved, "lying": is_lying(last, min_height=robot.lying_height),
+        "getups": player.getup_count, "events": player.log,
     }
 
 

@@ -1,19 +1,43 @@
-"""What the client can play today: hold a pose (the stand), optionally from a param file.
+"""What the client plays: the stand, the T1/K1 walk engine, keyframe skills, and a player.
 
-No T1/K1 walk, getup or kick exists in this repository yet (the learned skills are the
-SimSpark Nao's), so the only skill is ``stand``. A learned stand is a parameter file
-``<params>/<model>_stand.txt`` in the project's ``name<TAB>value`` format (``oll.params``):
-``<actuator>`` lines set stand angles (rad), ``kp.<actuator>`` / ``kd.<actuator>`` gains.
+Policies map a ``Perception`` to joint commands (``actuator -> JointCommand``), one call per
+20 ms cycle; those with a ``reset()`` start over when it is called.
+
+- :class:`HoldPose`: the same command every cycle (the stand; ``<params>/<model>_stand.txt``:
+  ``<actuator>`` lines set stand angles (rad), ``kp.<actuator>`` / ``kd.<actuator>`` gains).
+- :class:`WalkPolicy`: the walk engine (``envs.walk.WalkEngine.for_robot``, the set of
+  ``envs/walk_params/<robot>.txt`` or ``<params>/<model>_walk.txt``) fed with what the
+  server reports (hinge angles, gyro in rad/s, accelerometer), its targets sent with the
+  walking gains of ``envs.booster.walk.walk_gains`` -- the loop of ``walk_in_c`` in MuJoCo
+  C. The server places robots with their joints at zero, so the first ``ramp`` cycles blend
+  from the perceived pose to the engine's targets, and the request starts after ``settle``
+  more cycles of standing (``walk_in_c`` starts in the engine's stand and stands 25 cycles).
+- :class:`SkillPolicy`: a compiled keyframe skill (``envs.skills``; library ``t1_getup_front``,
+  ``t1_getup_back``, ``t1_kick``, parameters overridden by ``<params>/<library name>.params``)
+  from the perceived pose: the whole target table is computed when it starts (a skill's
+  targets do not depend on sensors), each cycle commands ``q + s (t - q)`` with the stand
+  gains as ``envs.booster.skills.run_skill`` does; afterwards it holds the stand.
+- :class:`Player`: the requested behaviour, and when the robot lies (torso tilted more than
+  60 deg for ``lying_cycles``) the getup for the side it lies on, then the behaviour again.
+
+Everything jitted is compiled when a policy is built (a warm-up call): in ``--sync`` and
+``--sequential`` mode the server drops an agent that takes more than 5 s to answer, so
+compiling inside the loop would end the game.
 """
 from __future__ import annotations
 
 import dataclasses
+import math
 import os
 
+import numpy as np
+
 from envs.agents.rcssmj.effectors import JointCommand
+from envs.agents.rcssmj.perception import is_lying
 from envs.agents.rcssmj.robots import RobotSpec
 
-SKILLS = ("stand",)
+SKILLS = ("stand", "walk", "getup", "kick")
+CYCLE = 0.02  # s
 
 
 @dataclasses.dataclass(frozen=True)
@@ -25,6 +49,9 @@ class HoldPose:
 
     def __call__(self, perception) -> dict[str, JointCommand]:
         return self.commands
+
+    def reset(self) -> None:
+        pass
 
 
 def stand_policy(robot: RobotSpec) -> HoldPose:
@@ -48,12 +75,291 @@ def stand_from_file(robot: RobotSpec, path: str) -> HoldPose:
                     source=path)
 
 
+def _check_dir(params_dir: str | None) -> None:
+    if params_dir and not os.path.isdir(params_dir):
+        raise FileNotFoundError(f"--params {params_dir!r} is not a directory")
+
+
+def _param_path(params_dir: str | None, name: str) -> str | None:
+    _check_dir(params_dir)
+    if not params_dir:
+        return None
+    path = os.path.join(params_dir, name)
+    return path if os.path.exists(path) else None
+
+
 def load_policy(robot: RobotSpec, params_dir: str | None) -> HoldPose:
     """The learned stand if ``params_dir`` holds ``<model>_stand.txt``, else the built-in."""
-    if params_dir:
-        if not os.path.isdir(params_dir):
-            raise FileNotFoundError(f"--params {params_dir!r} is not a directory")
-        path = os.path.join(params_dir, f"{robot.model}_stand.txt")
-        if os.path.exists(path):
-            return stand_from_file(robot, path)
-    return stand_policy(robot)
+    path = _param_path(params_dir, f"{robot.model}_stand.txt")
+    return stand_from_file(robot, path) if path else stand_policy(robot)
+
+
+def _angles(robot: RobotSpec, perception) -> np.ndarray:
+    """Perceived joint angles (rad) in actuator order."""
+    return np.array(list(robot.joint_angles(perception).values()), np.float64)
+
+
+# -- the walk ----------------------------------------------------------------------------
+def walk_params(model: str, path: str | None = None):
+    """(WalkParams, source): the built-in set of ``envs/walk_params/<model>.txt``, with the
+    names a file at ``path`` lists overriding it. A file uses that format (``utwalk_<name>``
+    lines; bare ``<name>`` works too; lines of the other sets, ``sprint_`` ``pos_`` ``app_``,
+    are ignored); an unknown name is a ``ParamError`` naming file:line."""
+    from envs.walk import SET_PREFIXES, WalkParams, param_file, walk_param_dict
+    from oll.params import ParamError, read_param_lines
+
+    values = walk_param_dict(model)
+    if path is None:
+        return WalkParams.from_dict(values), param_file(model)
+    own = SET_PREFIXES["default"]
+    others = tuple(p for k, p in SET_PREFIXES.items() if k != "default")
+    for line in read_param_lines(path):
+        name = line.name[len(own):] if line.name.startswith(own) else line.name
+        if name in values:
+            values[name] = line.value
+        elif not name.startswith(others):
+            raise ParamError(f"{line.name!r} is not a walk parameter of {model} "
+                             f"({own}<name> or <name>, <name> one of {', '.join(values)})",
+                             line.file, line.line, line.col)
+    return WalkParams.from_dict(values), path
+
+
+class WalkPolicy:
+    """The walk engine on the live perceptions (see the module doc). ``command`` is
+    (vx m/s, vy m/s, vtheta rad/s); it may be changed between cycles."""
+
+    def __init__(self, robot: RobotSpec, params=None, command=(0.0, 0.0, 0.0),
+                 source: str | None = None, ramp: int = 50, settle: int = 25, engine=None):
+        import jax.numpy as jnp
+
+        from envs.booster.walk import jitted_step, walk_gains
+        from envs.walk import WalkEngine, WalkSensors
+
+        if params is None:
+            params, src = walk_params(robot.model)
+            source = source or src
+        self.robot, self.params, self.source = robot, params, source or "walk parameters"
+        self.command = tuple(float(c) for c in command)
+        self.ramp, self.settle = int(ramp), int(settle)
+        self.engine = engine if engine is not None else WalkEngine.for_robot(robot.model)
+        if tuple(self.engine.names) != tuple(robot.actuators):
+            raise ValueError(f"walk engine joints {self.engine.names} are not the "
+                             f"{robot.model} actuators {robot.actuators}")
+        self._jnp, self._sensors = jnp, WalkSensors
+        self._step = jitted_step(self.engine)
+        self.kp, self.kd = (np.asarray(g, np.float64) for g in walk_gains(robot.model))
+        self.reset()
+        # compile now (the server drops agents that take more than 5 s to answer)
+        q = np.array([robot.stand[a] for a in robot.actuators])
+        self._engine_step(q, (0.0, 0.0, 0.0), (0.0, 0.0, 9.81), (0.0, 0.0, 0.0))
+        self.reset()
+
+    def reset(self) -> None:
+        self.state = self.engine.init()
+        self.k = 0
+        self._from: np.ndarray | None = None
+
+    @property
+    def walking(self) -> bool:
+        """True once the request is being sent (after the ramp and the settle)."""
+        return self.k >= self.ramp + self.settle
+
+    def _engine_step(self, q, gyro, acc, command) -> np.ndarray:
+        jnp = self._jnp
+        sen = self._sensors(q=jnp.asarray(q, jnp.float32), gyro=jnp.asarray(gyro, jnp.float32),
+                            accel=jnp.asarray(acc, jnp.float32))
+        self.state, tgt = self._step(self.params, self.state,
+                                     jnp.asarray(command, jnp.float32), sen)
+        return np.asarray(tgt, np.float64)
+
+    def __call__(self, perception) -> dict[str, JointCommand]:
+        q = _angles(self.robot, perception)
+        cmd = self.command if self.walking else (0.0, 0.0, 0.0)
+        tgt = self._engine_step(q, perception.gyro or (0.0, 0.0, 0.0),
+                                perception.acc or (0.0, 0.0, 9.81), cmd)
+        if self.k < self.ramp:
+            if self._from is None:
+                self._from = q
+            a = (self.k + 1) / self.ramp
+            tgt = self._from + a * (tgt - self._from)
+        self.k += 1
+        return {a: JointCommand(float(tgt[i]), float(self.kp[i]), float(self.kd[i]))
+                for i, a in enumerate(self.robot.actuators)}
+
+
+def load_walk(robot: RobotSpec, params_dir: str | None = None, command=(0.3, 0.0, 0.0),
+              **kw) -> WalkPolicy:
+    """The walk with ``<params>/<model>_walk.txt`` if there, else the built-in set."""
+    params, src = walk_params(robot.model, _param_path(params_dir, f"{robot.model}_walk.txt"))
+    return WalkPolicy(robot, params, command, source=src, **kw)
+
+
+# -- keyframe skills ---------------------------------------------------------------------
+class SkillPolicy:
+    """One run of a compiled keyframe skill from the pose it starts in, then ``after``
+    (default: the stand). ``done`` once the skill's last keyframe has been commanded."""
+
+    def __init__(self, robot: RobotSpec, skill, theta=None, source: str | None = None,
+                 after=None):
+        from envs.skills import engine as E
+
+        self.robot, self.skill, self.source = robot, skill, source or skill.name
+        self.theta = np.asarray(skill.defaults if theta is None else theta, np.float64)
+        if tuple(skill.effector_names) != tuple(robot.actuators):
+            raise ValueError(f"skill {skill.name} drives {skill.effector_names}, not the "
+                             f"{robot.model} actuators")
+        self.after = after if after is not None else stand_policy(robot)
+        self._E = E
+        self.n_cycles = int(round(skill.duration(self.theta, CYCLE) / CYCLE)) + 1
+        self.kp = np.array([robot.kp[a] for a in robot.actuators])
+        self.kd = np.array([robot.kd[a] for a in robot.actuators])
+        self._table(np.array([robot.stand[a] for a in robot.actuators]))  # compile now
+        self.reset()
+
+    def _table(self, q0):
+        t, s, d = self._E.run_open_loop(self.skill, self.theta, q0, self.n_cycles)
+        t, s, d = (np.asarray(x) for x in (t, s, d))
+        # the skill's length: the cycles up to and including the one its last keyframe ends
+        n = int(np.argmax(d)) + 1 if d.any() else len(d)
+        return t[:n].astype(np.float64), s[:n].astype(np.float64)
+
+    def reset(self) -> None:
+        self.targets = self.scales = None
+        self.k = 0
+        self.start_q: np.ndarray | None = None
+        if hasattr(self.after, "reset"):
+            self.after.reset()
+
+    @property
+    def cycles(self) -> int | None:
+        return None if self.targets is None else len(self.targets)
+
+    @property
+    def done(self) -> bool:
+        return self.targets is not None and self.k >= len(self.targets)
+
+    def __call__(self, perception) -> dict[str, JointCommand]:
+        q = _angles(self.robot, perception)
+        if self.targets is None:
+            self.start_q = q
+            self.targets, self.scales = self._table(q)
+        if self.k >= len(self.targets):
+            self.k += 1
+            return self.after(perception)
+        t = q + self.scales[self.k] * (self.targets[self.k] - q)
+        self.k += 1
+        return {a: JointCommand(float(t[i]), float(self.kp[i]), float(self.kd[i]))
+                for i, a in enumerate(self.robot.actuators)}
+
+
+def skill_library_name(model: str, skill: str) -> str:
+    """``t1_getup_front`` for ("T1", "getup_front")."""
+    return f"{model.lower()}_{skill}"
+
+
+def load_skill_policy(robot: RobotSpec, skill: str, params_dir: str | None = None,
+                      which: str | None = None, after=None) -> SkillPolicy:
+    """Library skill ``<model>_<skill>`` (e.g. ``t1_kick``; ``which`` picks one of the file's
+    skills, e.g. ``T1_KICK_RIGHT``), its defaults overridden by ``<params>/<that
+    name>.params`` when that file exists."""
+    from envs.skills.compiler import load_skill
+
+    name = skill_library_name(robot.model, skill)
+    path = _param_path(params_dir, f"{name}.params")
+    compiled = load_skill(name, robot=robot.model, which=which,
+                          extra_param_files=[path] if path else [])
+    src = f"{name}{'/' + which if which else ''} ({path or 'library defaults'})"
+    return SkillPolicy(robot, compiled, source=src, after=after)
+
+
+# -- the player --------------------------------------------------------------------------
+def face_down(perception) -> bool:
+    """Lying on the front: the torso's forward (x) axis points below the horizon."""
+    w, x, y, z = perception.torso_quat
+    return 2.0 * (x * z - w * y) < 0.0
+
+
+class Player:
+    """The behaviour ``main``; when the robot has lied for ``lying_cycles`` cycles, the getup
+    for its side (``getups``: {True: face-down getup, False: face-up getup}), then, once it
+    stands, ``main`` again from its start (``main.reset()``; a one-shot skill such as the
+    kick resumes with what follows it, its ``after``). A getup that ends with the robot
+    still lying is retried. ``log`` lists (cycle, event) pairs."""
+
+    def __init__(self, robot: RobotSpec, main, getups: dict | None = None,
+                 lying_cycles: int = 25, source: str | None = None):
+        self.robot, self.main, self.getups = robot, main, getups or {}
+        self.lying_cycles = int(lying_cycles)
+        self.source = source or getattr(main, "source", "player")
+        self.resume = getattr(main, "after", main)  # what runs after a getup
+        self.reset()
+
+    def reset(self) -> None:
+        self.k = 0
+        self.lying_for = 0
+        self.active = self.main  # the behaviour (main, or what resumes after a getup)
+        self.getup = None  # the getup running, if any
+        self.getup_count = 0
+        self.log: list[tuple[int, str]] = []
+        self.main.reset()
+
+    def _lying(self, p) -> bool:
+        return p.torso_quat is not None and is_lying(p)
+
+    def _start_getup(self, perception, again: str = "") -> None:
+        down = face_down(perception)
+        self.getup = self.getups[down]
+        self.getup.reset()
+        self.getup_count += 1
+        self.log.append((self.k, f"getup {'front' if down else 'back'}{again}"))
+
+    def __call__(self, perception) -> dict[str, JointCommand]:
+        self.k += 1
+        self.lying_for = self.lying_for + 1 if self._lying(perception) else 0
+        if self.getup is None:
+            if self.getups and self.lying_for >= self.lying_cycles:
+                self._start_getup(perception)
+        elif self.getup.done and self.getup.k >= self.getup.cycles + self.lying_cycles:
+            # the skill ran and the stand held lying_cycles: up -> resume, still lying -> again
+            if self.lying_for == 0:
+                self.getup = None
+                if self.active is self.main:
+                    self.active = self.resume
+                self.active.reset()
+                self.log.append((self.k, "up"))
+            else:
+                self._start_getup(perception, " again")
+        return (self.getup or self.active)(perception)
+
+
+def load_player(robot: RobotSpec, params_dir: str | None = None, skill: str = "stand",
+                walk_command=(0.3, 0.0, 0.0), kick_foot: str = "left",
+                getups: bool = True) -> Player:
+    """What ``scripts/play.py --skill`` runs: ``stand`` (hold the stand), ``walk`` (the walk
+    engine at ``walk_command``), ``getup`` (stand; lying, get up), ``kick`` (the kick once
+    from the pose it starts in, then stand); with ``getups`` every one of them gets up
+    after a fall (only the T1 has getup skills)."""
+    if skill not in SKILLS:
+        raise ValueError(f"unknown skill {skill!r}; known: {', '.join(SKILLS)}")
+    stand = load_policy(robot, params_dir)
+    if skill == "walk":
+        main = load_walk(robot, params_dir, walk_command)
+    elif skill == "kick":
+        if kick_foot not in ("left", "right"):
+            raise ValueError(f"kick foot {kick_foot!r} must be left or right")
+        main = load_skill_policy(robot, "kick", params_dir,
+                                 which=f"{robot.model}_KICK_{kick_foot.upper()}", after=stand)
+    else:
+        main = stand
+    table = {}
+    if getups or skill == "getup":
+        try:
+            table = {True: load_skill_policy(robot, "getup_front", params_dir, after=stand),
+                     False: load_skill_policy(robot, "getup_back", params_dir, after=stand)}
+        except FileNotFoundError:
+            if skill == "getup":
+                raise FileNotFoundError(f"no getup skills for {robot.model} "
+                                        f"(envs/skills/library/{robot.model.lower()}_getup_*)"
+                                        ) from None
+    srcs = [getattr(main, "source", skill)] + [p.source for p in table.values()]
+    return Player(robot, main, table, source="; ".join(srcs))
