@@ -26,7 +26,8 @@ from envs.agents.rcssmj import (
 )
 from envs.agents.rcssmj.effectors import beam_message
 from envs.agents.rcssmj.framing import recv_message, send_message
-from envs.agents.rcssmj.policies import load_policy, stand_policy
+from envs.agents.rcssmj.perception import Perception
+from envs.agents.rcssmj.policies import Player, face_down, load_policy, stand_policy
 from envs.agents.rcssmj.robots import sensor_of
 
 DATA = os.path.join(os.path.dirname(__file__), "data")
@@ -352,8 +353,125 @@ def test_play_cli_errors_are_one_line(capsys):
     from envs.agents.rcssmj.play import main
 
     for port in (_FakeServer([], reply=False).port, _free_port()):  # refused init; nobody
-        assert main(["--port", str(port), "--cycles", "1"]) == 2
+        assert main(["--port", str(port), "--cycles", "1", "--no-getup"]) == 2
         err = capsys.readouterr().err.strip()
         assert err.startswith("play.py: error:") and "\n" not in err
     assert main(["--params", "/nonexistent/dir", "--port", "1"]) == 2
     assert "not a directory" in capsys.readouterr().err
+
+
+def test_play_cli_parser_skills():
+    from envs.agents.rcssmj.play import parser
+
+    a = parser().parse_args(["--skill", "walk", "--walk", "0.2", "0", "-0.1"])
+    assert a.skill == "walk" and a.walk == [0.2, 0.0, -0.1] and not a.no_getup
+    a = parser().parse_args([])
+    assert a.skill == "stand" and tuple(a.walk) == (0.3, 0.0, 0.0) and a.kick_foot == "left"
+    with pytest.raises(SystemExit):
+        parser().parse_args(["--skill", "dance"])
+
+
+# -- the player's policies (offline) ---------------------------------------------------------
+def _quat_pitch(angle):
+    return (math.cos(angle / 2), 0.0, math.sin(angle / 2), 0.0)
+
+
+def test_face_down_and_lying_from_the_quaternion():
+    up = Perception(time=0.0, torso_quat=(1.0, 0.0, 0.0, 0.0), torso_pos=(0, 0, 0.65))
+    front = Perception(time=0.0, torso_quat=_quat_pitch(math.pi / 2), torso_pos=(0, 0, 0.13))
+    back = Perception(time=0.0, torso_quat=_quat_pitch(-math.pi / 2), torso_pos=(0, 0, 0.01))
+    assert not is_lying(up) and is_lying(front) and is_lying(back)
+    assert face_down(front) and not face_down(back)
+
+
+class _Stub:
+    """A policy that counts its calls and resets; ``cycles`` long when it is a skill."""
+
+    def __init__(self, name, cycles=None):
+        self.name, self.cycles, self.resets, self.k = name, cycles, 0, 0
+
+    def reset(self):
+        self.resets += 1
+        self.k = 0
+
+    @property
+    def done(self):
+        return self.cycles is not None and self.k >= self.cycles
+
+    def __call__(self, p):
+        self.k += 1
+        return self.name
+
+
+def test_player_gets_up_for_its_side_then_resumes():
+    up = Perception(time=0.0, torso_quat=(1.0, 0.0, 0.0, 0.0))
+    front = Perception(time=0.0, torso_quat=_quat_pitch(math.pi / 2))
+    main, gf, gb = _Stub("walk"), _Stub("front", cycles=4), _Stub("back", cycles=4)
+    pl = Player(robot_spec("T1"), main, {True: gf, False: gb}, lying_cycles=3)
+    assert [pl(up) for _ in range(2)] == ["walk", "walk"] and main.resets == 1
+    # lying face down: main until it has lied 3 cycles, then the front getup
+    assert [pl(front) for _ in range(3)] == ["walk", "walk", "front"]
+    assert pl.log == [(5, "getup front")] and pl.getup_count == 1
+    # the skill's 4 cycles, then 3 cycles after it (its stand), then it decides
+    assert [pl(up) for _ in range(6)] == ["front"] * 6
+    assert pl(up) == "walk" and main.resets == 2  # the walk again, from its start
+    assert pl.log[-1] == (12, "up")
+    # still lying after a getup: the getup again
+    for _ in range(3 + 7):
+        pl(front)
+    assert [e for _, e in pl.log] == ["getup front", "up", "getup front", "getup front again"]
+
+
+def test_player_after_a_one_shot_skill_resumes_with_what_follows_it():
+    up = Perception(time=0.0, torso_quat=(1.0, 0.0, 0.0, 0.0))
+    back = Perception(time=0.0, torso_quat=_quat_pitch(-math.pi / 2))
+    kick = _Stub("kick", cycles=2)
+    kick.after = _Stub("stand")
+    gb = _Stub("back", cycles=1)
+    pl = Player(robot_spec("T1"), kick, {True: _Stub("front", 1), False: gb}, lying_cycles=1)
+    assert [pl(up), pl(back), pl(up), pl(up)] == ["kick", "back", "back", "stand"]
+    assert pl.log == [(2, "getup back"), (4, "up")] and kick.resets == 1  # no second kick
+
+
+def test_walk_params_from_a_file(tmp_path):
+    pytest.importorskip("jax")
+    from envs.agents.rcssmj.policies import walk_params
+    from envs.walk import param_file, walk_param_dict
+    from oll.params import ParamError
+
+    base, src = walk_params("T1")
+    assert src == param_file("T1")
+    assert float(base.step_height) == walk_param_dict("T1")["step_height"]
+    f = tmp_path / "T1_walk.txt"
+    f.write_text("utwalk_step_height\t40\nphase_length\t0.2\nsprint_step_height\t99\n")
+    p, src = walk_params("T1", str(f))
+    assert src == str(f) and float(p.step_height) == 40.0 and float(p.phase_length) == pytest.approx(0.2)
+    assert float(p.walk_height) == float(base.walk_height)  # the rest: the built-in set
+    f.write_text("utwalk_step_hieght\t40\n")
+    with pytest.raises(ParamError, match="step_hieght"):
+        walk_params("T1", str(f))
+
+
+def test_skill_policy_reads_the_params_folder(tmp_path):
+    pytest.importorskip("jax")
+    from envs.agents.rcssmj.policies import load_player, load_skill_policy
+    from envs.skills.language import SkillSyntaxError
+
+    t1 = robot_spec("T1")
+    (tmp_path / "t1_kick.params").write_text("kk4_w\t0.5\n")
+    kick = load_skill_policy(t1, "kick", str(tmp_path), which="T1_KICK_LEFT")
+    assert str(tmp_path / "t1_kick.params") in kick.source
+    assert kick.theta[kick.skill.param_index("kk4_w")] == 0.5
+    # from the perceived pose: commands for every actuator with the stand gains
+    p = Perception(time=0.0, joint_pos={s: 0.0 for s in t1.sensors.values()})
+    cmds = kick(p)
+    assert set(cmds) == set(t1.actuators) and cmds["lle4"].kp == t1.kp["lle4"]
+    assert kick.cycles == round(kick.skill.duration(kick.theta) / 0.02)
+    while not kick.done:
+        kick(p)
+    assert kick(p) == stand_policy(t1).commands  # then the stand
+    (tmp_path / "t1_kick.params").write_text("kk9_w\t0.5\n")
+    with pytest.raises(SkillSyntaxError, match="t1_kick.params:1.*kk9_w"):
+        load_skill_policy(t1, "kick", str(tmp_path))
+    with pytest.raises(ValueError, match="unknown skill 'dance'"):
+        load_player(t1, None, "dance")

@@ -27,7 +27,6 @@ compiling inside the loop would end the game.
 from __future__ import annotations
 
 import dataclasses
-import math
 import os
 
 import numpy as np
@@ -114,7 +113,7 @@ def walk_params(model: str, path: str | None = None):
     own = SET_PREFIXES["default"]
     others = tuple(p for k, p in SET_PREFIXES.items() if k != "default")
     for line in read_param_lines(path):
-        name = line.name[len(own):] if line.name.startswith(own) else line.name
+        name = line.name.removeprefix(own)
         if name in values:
             values[name] = line.value
         elif not name.startswith(others):
@@ -210,7 +209,7 @@ class SkillPolicy:
                              f"{robot.model} actuators")
         self.after = after if after is not None else stand_policy(robot)
         self._E = E
-        self.n_cycles = int(round(skill.duration(self.theta, CYCLE) / CYCLE)) + 1
+        self.n_cycles = round(skill.duration(self.theta, CYCLE) / CYCLE) + 1
         self.kp = np.array([robot.kp[a] for a in robot.actuators])
         self.kd = np.array([robot.kd[a] for a in robot.actuators])
         self._table(np.array([robot.stand[a] for a in robot.actuators]))  # compile now
