@@ -8,18 +8,32 @@ pytest's cache folder, or at ``$RCSSMJ_VENV`` if set; later runs reuse it. Every
 its own server on free loopback ports. Checks read the server's own state: the ground-truth
 torso pose in the perceptions and the monitor stream's robot and ball positions.
 
-Missing: walk, getup and kick checks for T1 -- no T1 walk, getup or kick exists in this
-repository yet (see docs/league.md); the tests below are what the stand allows.
+The agent's T1 behaviours (envs.agents.rcssmj.policies) against the numbers of our MuJoCo C
+model (docs/league.md): the walk engine at a 0.3 m/s request (1.21 m in 10 s in MuJoCo C),
+the getups from lying (they must get up: strict xfail while the library's do not), and the
+kick of a placed ball (10.9 m in MuJoCo C). Policies are built (jit-compiled) in
+session fixtures before any agent connects: a sequential server drops an agent that is
+silent for 5 s. Each test prints what it measured.
 """
+import json
 import math
 import os
+import shutil
 import sys
+import time
 import types
 
 import pytest
 
-from envs.agents.rcssmj import AgentClient, MonitorClient, is_lying, robot_spec
-from envs.agents.rcssmj.policies import stand_policy
+from envs.agents.rcssmj import AgentClient, JointCommand, MonitorClient, is_lying, robot_spec
+from envs.agents.rcssmj.policies import (
+    HoldPose,
+    Player,
+    face_down,
+    load_skill_policy,
+    load_walk,
+    stand_policy,
+)
 from envs.agents.rcssmj.server import ServerProcess, ensure_server_venv
 
 pytestmark = pytest.mark.slow
@@ -146,3 +160,188 @@ def test_play_cli_holds_the_stand(server, capsys):
     res = json.loads(out)
     assert res["cycles"] == 100 and res["lying"] is False
     assert res["torso_pos"][2] > STAND_MIN_Z["T1"] and res["policy"].startswith("built-in")
+
+
+# -- the T1's behaviours -------------------------------------------------------------------
+FIELD_START = (-5.0, 0.0)  # m: own half, clear of the centre circle and the goals
+UPRIGHT_Z = 0.68  # m: torso height for `move` upright (joints zeroed, soles just above)
+
+
+@pytest.fixture(scope="session")
+def t1_walk():
+    return load_walk(robot_spec("T1"), None, (0.3, 0.0, 0.0))
+
+
+@pytest.fixture(scope="session")
+def t1_kick():
+    return load_skill_policy(robot_spec("T1"), "kick", which="T1_KICK_LEFT")
+
+
+@pytest.fixture(scope="session")
+def t1_getups():
+    t1 = robot_spec("T1")
+    return {True: load_skill_policy(t1, "getup_front"), False: load_skill_policy(t1, "getup_back")}
+
+
+def test_t1_walks_forward(t1_walk, t1):
+    """0.3 m/s forward for 500 cycles (10 s) after the ramp and 25 cycles standing: the
+    walk_in_c measurement of docs/league.md (1.21 m in MuJoCo C, our model)."""
+    robot, agent, mon, walk = t1.robot, t1.agent, t1.mon, t1_walk
+    mon.move_agent(1, TEAM, *FIELD_START, UPRIGHT_Z)
+    _trace(agent, stand_policy(robot), 5)
+    walk.reset()
+    n = walk.ramp + walk.settle + 500
+    trace = []
+    stats = agent.run(walk, cycles=n, on_cycle=lambda k, p: trace.append(
+        (p.torso_pos, p.up_z, walk.walking)))
+    start = trace[walk.ramp + walk.settle - 1][0]  # the last cycle before the request
+    end = trace[-1][0]
+    dx, dy = end[0] - start[0], end[1] - start[1]
+    z_min = min(p[2] for p, _, w in trace if w)
+    up_min = min(u for _, u, _ in trace)
+    print(f"\nT1 walk 0.3 m/s, {n - walk.ramp - walk.settle} cycles: dx {dx:.3f} m, "
+          f"dy {dy:.3f} m, torso z min {z_min:.3f} m, up_z min {up_min:.3f}; "
+          f"{stats.cycles} cycles in {stats.wall_s:.1f} s ({stats.cycles_per_s:.1f}/s)")
+    assert stats.cycles == n
+    assert start[0] == pytest.approx(FIELD_START[0], abs=0.2)  # the move took effect
+    assert dx > 1.0  # MuJoCo C: 1.21 m
+    assert abs(dy) < 0.4
+    assert z_min > 0.5 and up_min > 0.9  # never fell or stumbled
+    st = mon.wait_for(lambda s: s.agents.get((TEAM, 1)) is not None, timeout=5)
+    assert st.agents[(TEAM, 1)].pos[0] == pytest.approx(end[0], abs=0.05)  # monitor agrees
+
+
+def test_t1_kicks_a_placed_ball(t1_kick, t1):
+    """Stand at the kick's ballpose (the torso behind and right of the ball), place the
+    ball there (monitor), run T1_KICK_LEFT and 2 s of stand: the window of
+    envs.booster.skills.measure_kick, run here too on our model in MuJoCo C (10.95 m
+    forward with the skill of docs/league.md); then follow the ball until it stops."""
+    robot, agent, mon, kick = t1.robot, t1.agent, t1.mon, t1_kick
+    ox, oy, oyaw = (float(v) for v in kick.skill.tables_numpy(kick.theta)[1])
+    mon.move_agent(1, TEAM, -8.0 + ox, oy, UPRIGHT_Z, yaw=oyaw)
+    _trace(agent, stand_policy(robot), 50)
+    tx, ty, _ = agent.last.torso_pos
+    assert not is_lying(agent.last)
+    ball0 = (tx - ox, ty - oy, 0.11)  # the ballpose from where the robot stands
+    mon.place_ball(*ball0)
+    _trace(agent, stand_policy(robot), 10)
+    b0 = mon.wait_for(lambda s: s.ball and abs(s.ball.pos[0] - ball0[0]) < 0.02
+                      and abs(s.ball.pos[1] - ball0[1]) < 0.02, timeout=5).ball.pos
+    kick.reset()
+    t0 = time.perf_counter()
+    stats = agent.run(kick, cycles=kick.n_cycles + 100)
+    wall = time.perf_counter() - t0
+    assert kick.done
+    b1 = mon.wait_for(lambda s: s.time is not None, timeout=5).ball.pos
+    fallen = is_lying(agent.last)
+    _trace(agent, stand_policy(robot), 250)  # 5 s more: the ball comes to rest
+    b2 = mon.state.ball.pos
+    print(f"\nT1 kick (left): ball {b1[0] - b0[0]:.2f} m forward, {b1[1] - b0[1]:.2f} m left "
+          f"after the skill ({kick.cycles} cycles) + 2 s; at rest {b2[0] - b0[0]:.2f} / "
+          f"{b2[1] - b0[1]:.2f} m; robot {'fell' if fallen else 'standing'}; "
+          f"{stats.cycles} cycles in {wall:.1f} s")
+    from envs.booster.skills import measure_kick
+
+    c = measure_kick("T1", "t1_kick", theta=kick.theta, which="T1_KICK_LEFT")
+    print(f"MuJoCo C, our model: ball {c['x']:.2f} m forward, {c['y']:.2f} m left; robot "
+          f"{'standing' if c['standing_at_end'] else 'fell'}")
+    assert b1[0] - b0[0] > 3.0  # the MuJoCo C test's floor
+    assert b1[0] - b0[0] == pytest.approx(c["x"], rel=0.25)  # the server agrees with C
+    assert abs(b1[1] - b0[1]) < 0.3 * (b1[0] - b0[0])
+    assert b2[0] >= b1[0] - 0.05 and b2[2] == pytest.approx(0.11, abs=0.02)
+    assert mon.state.play_mode == "BeforeKickOff"  # still on the field, no goal
+
+
+# A getup counts as in envs.booster.skills: the torso's z axis within 30 deg of vertical and
+# its origin above 85 % of the stand height (0.666 m on our model), for 1 s without a
+# break, within 6 s of the getup's start.
+GETUP_UP_DEG, GETUP_HEIGHT, GETUP_STAY, GETUP_WINDOW = 30.0, 0.85 * 0.666, 1.0, 6.0
+LIMP = 150  # cycles (3 s) lying under a limp stand, as lie_down settles in MuJoCo C
+
+
+def _lying_quat(down: bool):
+    """Torso pitched +-90 deg about y: face down (its x axis pointing down) or face up."""
+    h = (math.pi if down else -math.pi) / 4
+    return (math.cos(h), 0.0, math.sin(h), 0.0)
+
+
+@pytest.fixture(scope="module")
+def getup_runs(server_exe, t1_getups):
+    """Each side once on one server: placed lying (``move3d``), 3 s limp, then the Player
+    (stand + getups) for 7 s; per cycle torso z and up_z, and the Player's log."""
+    robot = robot_spec("T1")
+    limp = HoldPose({a: JointCommand(robot.stand[a], robot.kp[a] * 0.2, robot.kd[a] * 0.5)
+                     for a in robot.actuators}, "limp stand")
+    out = {}
+    with ServerProcess(server_exe, mode="--sequential") as srv, \
+            MonitorClient(srv.host, srv.mport) as mon, \
+            AgentClient(robot, srv.host, srv.aport, team=TEAM, unum=1) as agent:
+        agent.wait_first_perception()
+        for down in (True, False):
+            mon.move_agent(1, TEAM, *FIELD_START, 0.25, quat=_lying_quat(down))
+            _trace(agent, limp, LIMP)
+            lying = agent.last
+            player = Player(robot, stand_policy(robot), t1_getups, lying_cycles=5)
+            t0 = time.perf_counter()
+            stats, zs = _trace(agent, player, 5 + round((GETUP_WINDOW + GETUP_STAY) / 0.02))
+            out[down] = types.SimpleNamespace(
+                lying=lying, zs=zs[5:], log=list(player.log), stats=stats,
+                wall=time.perf_counter() - t0, skill_cycles=t1_getups[down].cycles)
+        assert srv.alive(), srv.log()
+    return out
+
+
+def _getup_time(zs):
+    ok = [u >= math.cos(math.radians(GETUP_UP_DEG)) and z >= GETUP_HEIGHT for z, u in zs]
+    n = round(GETUP_STAY / 0.02)
+    for k in range(len(ok) - n + 1):
+        if all(ok[k:k + n]):
+            return (k + 1) * 0.02
+    return None
+
+
+@pytest.mark.parametrize("down", [True, False], ids=["front", "back"])
+def test_t1_placed_lying_runs_the_getup_for_its_side(getup_runs, down):
+    run = getup_runs[down]
+    z_max = max(z for z, _ in run.zs)
+    print(f"\nT1 getup {'front' if down else 'back'}: lying torso z {run.lying.torso_pos[2]:.3f}"
+          f" m, up_z {run.lying.up_z:.3f}; skill {run.skill_cycles} cycles; torso z max "
+          f"{z_max:.3f} m; getup time {_getup_time(run.zs)}; log {run.log}; "
+          f"{run.stats.cycles} cycles in {run.wall:.1f} s")
+    assert is_lying(run.lying) and face_down(run.lying) == down
+    # the Player saw it lying after 5 cycles and started the getup for that side at once
+    assert run.log[0] == (5, f"getup {'front' if down else 'back'}")
+    assert run.skill_cycles > 50
+
+
+@pytest.mark.xfail(strict=True, reason="the library's t1_getup_front / t1_getup_back do not "
+                   "get up yet (docs/league.md: not in MuJoCo C either); on the server the "
+                   "torso rises to about 0.35 m (front) / 0.24 m (back) and falls back")
+@pytest.mark.parametrize("down", [True, False], ids=["front", "back"])
+def test_t1_gets_up_after_being_placed_lying(getup_runs, down):
+    """What the getup must do: upright (30 deg) above 85 % of the stand height for 1 s,
+    within 6 s of its start."""
+    run = getup_runs[down]
+    t = _getup_time(run.zs)
+    assert t is not None and t <= GETUP_WINDOW, (
+        f"not standing for {GETUP_STAY} s within {GETUP_WINDOW} s; torso z max "
+        f"{max(z for z, _ in run.zs):.3f} m")
+
+
+def test_play_cli_walks_from_a_params_folder(server, tmp_path, capsys):
+    """play.py --skill walk with --params holding T1_walk.txt (the built-in set copied): the
+    walk reads the folder's file and the robot walks from where the server spawned it."""
+    from envs.agents.rcssmj.play import main
+    from envs.walk import param_file
+
+    shutil.copy(param_file("T1"), tmp_path / "T1_walk.txt")
+    rc = main(["--robot", "T1", "--params", str(tmp_path), "--port", str(server.aport),
+               "--skill", "walk", "--walk", "0.3", "0", "0", "--cycles", "400", "--json"])
+    out = capsys.readouterr().out
+    assert rc == 0, out
+    res = json.loads(out.strip().splitlines()[-1])
+    print(f"\nplay.py --skill walk, 400 cycles: moved {res['moved_m']} m at "
+          f"{res['cycles_per_s']} cycles/s, getups {res['getups']}")
+    assert str(tmp_path / "T1_walk.txt") in res["policy"]
+    assert res["cycles"] == 400 and res["lying"] is False and res["getups"] == 0
+    assert res["moved_m"] > 0.4  # 325 cycles of walking at ~0.12 m/s
