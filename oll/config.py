@@ -270,13 +270,14 @@ def build_curriculum(spec, budget: Mapping | None = None, task_options: Mapping 
     containers), with every non-null ``budget`` entry (generations, population, scenarios)
     set on every layer and ``task_options`` given to every layer's task (a layer's own
     options win). The registry's blocks come from the task packages' block providers
-    (``oll.tasks.provided_blocks``; ``task_options.body_type`` picks the robot). One way to
+    (``oll.tasks.provided_blocks``; ``task_options.body_type`` picks the robot), after the
+    curriculum's own ``task_packages`` (if any) join the task packages. One way to
     build a curriculum, for ``scripts/train.py``, ``scripts/study.py`` and notebooks alike;
     a malformed spec raises ``CurriculumError``."""
     import copy
 
-    from oll.curriculum import Curriculum
-    from oll.tasks import provided_blocks
+    from oll.curriculum import Curriculum, CurriculumError
+    from oll.tasks import TaskError, provided_blocks
 
     spec = copy.deepcopy(spec)
     extra = dict(task_options or {})
@@ -293,6 +294,14 @@ def build_curriculum(spec, budget: Mapping | None = None, task_options: Mapping 
                 spec["layer_defaults"][key] = value
             for layer in layers:
                 layer[key] = value
+        extra_packages = spec.get("task_packages")
+        if isinstance(extra_packages, list) and extra_packages:
+            from oll.tasks import set_task_packages, task_packages
+
+            try:  # the curriculum's own task packages, beside the config's
+                set_task_packages(list(dict.fromkeys([*task_packages(), *extra_packages])))
+            except TaskError as e:
+                raise CurriculumError(f"task_packages: {e}") from None
         if isinstance(spec.get("blocks"), dict):
             blocks = provided_blocks(list(spec["blocks"]), body_type=extra.get("body_type", 0))
     return Curriculum.from_dict(spec, blocks=blocks, variant=variant)

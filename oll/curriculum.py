@@ -8,10 +8,15 @@ A curriculum file (YAML, also usable as a hydra config group entry) holds::
       getup_front: {size: 9}                        # anonymous p0..p8, default 0, bounds +-1
       walk_goto: {names: [a, b], lower: .., upper: .., default: .., scale: ..}
       offsets: {params: {x: {default: 0, lower: -1, upper: 1, scale: 0.1}}}
+      t1_kick: {}                                   # no size: a block provider's (real) block
     layers:
       - {name: A, task: t_a, open: [getup_front], generations: 200}
       - {name: B, task: t_b, open: [walk_goto], uses: [A],
          seeds: [{from: getup_front, to: walk_goto}], reopen: [getup_front.p0]}
+
+An optional ``task_packages: [pkg, ...]`` names modules whose import declares the layers'
+tasks and block providers, imported beside the config's ``task_packages``
+(``oll.config.build_curriculum``), e.g. ``envs.booster.tasks`` for configs/curriculum/t1.yaml.
 
 Edges of the DAG come from ``uses`` (frozen inputs of the task), ``seeds`` (source layers),
 ``after`` (pure ordering) and ``reopen`` (the layer that learned the parameter last).
@@ -50,6 +55,11 @@ def block_from_spec(name: str, spec: Mapping[str, Any]) -> ParamBlock:
             raise CurriculumError(f"block {name!r}: size must be an integer >= 1, got "
                                   f"{spec['size']!r}")
         names = tuple(f"p{i}" for i in range(int(spec["size"])))
+    elif not spec:
+        raise CurriculumError(f"block {name!r} is declared without a size ({{}}: its task "
+                              "package's block provider gives it) and no task package "
+                              "provides it; give 'size', 'names' or 'params', or name the "
+                              "package in task_packages")
     else:
         raise CurriculumError(f"block {name!r}: give 'size', 'names' or 'params'")
     n = len(names)
@@ -68,9 +78,14 @@ def _check_shape(d):
     if not isinstance(d, Mapping):
         raise CurriculumError(f"a curriculum is a mapping (name, blocks, layers, ...), got a "
                               f"{type(d).__name__}")
-    unknown = set(d) - {"name", "layer_defaults", "blocks", "layers", "description", "variants"}
+    unknown = set(d) - {"name", "layer_defaults", "blocks", "layers", "description", "variants",
+                        "task_packages"}
     if unknown:
         raise CurriculumError(f"curriculum: unknown top-level key(s) {sorted(unknown)}")
+    pk = d.get("task_packages")
+    if pk is not None and (isinstance(pk, str) or not isinstance(pk, (list, tuple))
+                           or not all(isinstance(x, str) and x for x in pk)):
+        raise CurriculumError(f"task_packages: expected a list of module names, got {pk!r}")
     layers = d.get("layers")
     if not layers:
         raise CurriculumError("curriculum has no layers")
@@ -393,6 +408,28 @@ def draw(curriculum: Curriculum, path: str):
     draw_figure(curriculum, path)
 
 
+def _from_file(path):
+    """The curriculum of a file; one that names its own ``task_packages`` is built with their
+    block providers (``oll.config.build_curriculum``: its blocks declared without a size get
+    their real ones), any other as ``Curriculum.from_yaml``."""
+    import yaml
+
+    cur = None
+    try:
+        with open(path, encoding="utf-8") as f:
+            spec = yaml.safe_load(f)
+    except (OSError, UnicodeDecodeError, yaml.YAMLError):
+        spec = None  # from_yaml says what is wrong
+    if isinstance(spec, Mapping) and spec.get("task_packages"):
+        from oll.config import build_curriculum
+
+        try:
+            cur = build_curriculum(dict(spec))
+        except CurriculumError as e:
+            raise CurriculumError(f"{path}: {e}") from None
+    return cur if cur is not None else Curriculum.from_yaml(path)
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(prog="python -m oll.curriculum", description=__doc__.split("\n")[0])
     p.add_argument("path", help="curriculum YAML file")
@@ -400,7 +437,7 @@ def main(argv=None):
     p.add_argument("--figure", help="draw the curriculum to this PNG/SVG path")
     a = p.parse_args(argv)
     try:
-        cur = Curriculum.from_yaml(a.path)
+        cur = _from_file(a.path)
     except (CurriculumError, ParamError, OSError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
