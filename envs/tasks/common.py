@@ -306,13 +306,15 @@ def mean_over_scenarios(one: Callable, n_scenarios: int):
 
 
 def make_evaluator(mx, n_cycles: int, start_fn: Callable, fitness_fn: Callable,
-                   recorder: Recorder, n_scenarios: int):
-    """``evaluate(theta, key, run=True)``: start states from ``start_fn(theta, key) ->
+                   recorder: Recorder, n_scenarios: int, scenarios_fn: Callable = None):
+    """``evaluate(theta, key, run=True)``: start states from ``start_fn(theta, scenario) ->
     (data, policy_state)`` per scenario, a rollout each, ``fitness_fn(traj, theta) -> (f,
     metrics)`` per scenario, averaged over scenarios (plus the scenarios' ``fitness_min`` and
-    ``fitness_max``). ``run`` False evaluates the null
-    policy (hold the start pose, run no skill) through the same compiled program when it
-    is passed as an array."""
+    ``fitness_max``). The scenarios are ``scenarios_fn(key, n_scenarios)``, a pytree with a
+    leading axis of ``n_scenarios`` (default: that many keys split from ``key``). ``run``
+    False evaluates the null policy (hold the start pose, run no skill) through the same
+    compiled program when it is passed as an array."""
+    scenarios_fn = scenarios_fn or scenario_keys
     n_sub = substeps(mx)
 
     def one(theta, key, run):
@@ -324,7 +326,7 @@ def make_evaluator(mx, n_cycles: int, start_fn: Callable, fitness_fn: Callable,
         return fitness_fn(traj, theta)
 
     def evaluate(theta, key, run=True):
-        f, m = jax.vmap(one, in_axes=(None, 0, None))(theta, scenario_keys(key, n_scenarios),
+        f, m = jax.vmap(one, in_axes=(None, 0, None))(theta, scenarios_fn(key, n_scenarios),
                                                       run)
         m = jax.tree.map(jnp.mean, m)
         return jnp.mean(f), {**m, "fitness_min": jnp.min(f), "fitness_max": jnp.max(f)}

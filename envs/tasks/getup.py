@@ -16,6 +16,15 @@ Trial (the fall is simulated inside it, from a fresh start per scenario), one of
 - placed lying (the rest): face down / up (random heading, pitch and roll tilted by up to
   +-``tilt_deg``, joint noise) 2 mm above the floor, holding that lying pose.
 
+Each scenario's kind comes from one uniform number ``u`` (pushed below ``push_share``, then
+walking, then lying). By default ``u`` is drawn from the scenario's key, so a generation's
+few scenarios may all be of one kind; with ``stratified`` the ``n`` scenarios of an
+evaluation take ``u_j = (j + u0) / n`` (one random ``u0`` per evaluation): each kind's count
+is its share of ``n`` rounded up or down (4 scenarios: 2 pushed, 1 walking, 1 lying), and
+the ``u_j`` together are still uniform, so the evaluation's mean stays an unbiased estimate
+of the mixture's. The candidates of a generation share their
+scenarios either way, so stratifying removes the generation-to-generation swing of the mix.
+
 - the scoring window opens when the agent detects the fall, as the release's agent does
   (smoothed accelerometer past its thresholds: ``envs.nao.obs.accel_fallen``): fitness = minus
   the time not standing over the next ``window`` (4) s (``envs.tasks.measure.getup``).
@@ -65,6 +74,7 @@ class GetupConfig(RobotTaskConfig):
     tilt_deg: float = 15.0  # placed lying: pitch and roll tilt, uniform +-
     xy_noise: float = 0.05  # m, uniform +-
     joint_noise_deg: float = 2.0  # Gaussian sigma
+    stratified: bool = False  # each evaluation's start kinds in proportion (module docstring)
 
     def resolve(self):
         from envs.tasks import walking_falls
@@ -128,17 +138,35 @@ def build_getup(curriculum, layer, cfg: GetupConfig):
                         math.radians(cfg.tilt_deg))
     back = 0.0 if cfg.face_down else math.pi
 
-    def start_kind(key):
-        """Which kind of start a scenario key draws: an index into START_KINDS."""
-        u = jax.random.uniform(jax.random.split(key, 11)[0])
+    def kind_of(u):
+        """The kind of start a uniform number picks: an index into START_KINDS."""
         return jnp.where(u < cfg.push_share, 1, jnp.where(u < cfg.push_share + cfg.walk_share,
                                                           2, 0))
 
-    def sample_start(theta, key):
+    def start_kind(key):
+        """Which kind of start a scenario key draws when its kind is not given."""
+        return kind_of(jax.random.uniform(jax.random.split(key, 11)[0]))
+
+    def scenarios(key, n):
+        """The ``n`` scenarios of one evaluation: (keys, kind uniforms), stratified or
+        drawn from each key (see the module docstring)."""
+        keys = common.scenario_keys(key, n)
+        if cfg.stratified:
+            u0 = jax.random.uniform(jax.random.fold_in(key, n))
+            u = (jnp.arange(n) + u0) / n
+        else:
+            u = jax.vmap(lambda k: jax.random.uniform(jax.random.split(k, 11)[0]))(keys)
+        return keys, u
+
+    def scenario_kinds(key, n):
+        """The kinds (indices into START_KINDS) of one evaluation's ``n`` scenarios."""
+        return kind_of(scenarios(key, n)[1])
+
+    def sample_start(theta, key, u=None):
         """(qpos, qvel, hold) of one scenario: the start state and the joint angles held
-        until the getup starts."""
+        until the getup starts; ``u`` picks the kind (default: drawn from ``key``)."""
         k = jax.random.split(key, 11)
-        kind = start_kind(key)
+        kind = start_kind(key) if u is None else kind_of(u)
         pushed, walking = kind == 1, kind == 2
         xy = jax.random.uniform(k[1], (2,), minval=-cfg.xy_noise, maxval=cfg.xy_noise)
         yaw = jax.random.uniform(k[2], (), minval=-math.pi, maxval=math.pi)
@@ -164,8 +192,8 @@ def build_getup(curriculum, layer, cfg: GetupConfig):
         hold = jnp.where(pushed, stand_q[qadr], jnp.where(walking, pool["hold"][i], lying))
         return q, v, hold
 
-    def start(theta, key):
-        q, v, hold = sample_start(theta, key)
+    def start(theta, scenario):
+        q, v, hold = sample_start(theta, *scenario)
         d = starts.forward(mx, q, v)
         st = engine.init(sk, theta[sl], d.qpos[qadr], body_type=cfg.body_type)
         return d, common.policy_state(st, jnp.inf, hold, True, cfg.still_rate, cfg.max_wait)
@@ -176,12 +204,13 @@ def build_getup(curriculum, layer, cfg: GetupConfig):
                                                   for k, v in mm.items()}
 
     ev = common.make_evaluator(mx, n_cycles, start, score, common.Recorder(None, -1),
-                               layer.budget.scenarios)
+                               layer.budget.scenarios, scenarios_fn=scenarios)
     return tasks.Task(layer.task, ev, layer.budget.scenarios,
                       {"skill": cfg.skill, "body_type": cfg.body_type, "seconds": cfg.window,
                        "cycles": n_cycles, "failure": cfg.failure,
                        "sample_start": sample_start, "start_kind": start_kind,
-                       "start_kinds": START_KINDS})
+                       "start_kinds": START_KINDS, "scenarios": scenarios,
+                       "scenario_kinds": scenario_kinds})
 
 
 declare_getup("getup_front_primitive", face_down=True, skill="getup_front")

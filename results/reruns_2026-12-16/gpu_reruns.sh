@@ -9,14 +9,20 @@
 # runs/reruns16/<layer> (checkpoints every 10 generations; carry the folder back to go on).
 # A finished layer is evaluated held out: 64 scenarios, seed 20261215. Everything goes to
 # $OUT/reruns16.tgz.
+# LAYERS lists LAYER:SCENARIOS[:OVERRIDE,OVERRIDE...] (hydra overrides of that layer's
+# train.py run, e.g. +task_options.stratified=true); ROOT (default runs/reruns16) is the
+# folder of the run folders. The GetUp_Front redo (docs/results.md, 2026-12-23):
+#   ROOT=runs/reruns23 LAYERS="GetUp_Front_Primitive:8:+task_options.stratified=true \
+#     Kick_Long_Primitive:2" bash results/reruns_2026-12-16/gpu_reruns.sh 560
 set -u
 deadline=$(( $(date +%s) + ${1:-540} ))
-root=runs/reruns16
+root=${ROOT:-runs/reruns16}
 mkdir -p "$root"
 export PYTHONUNBUFFERED=1
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader | tee "$OUT/card.txt"
 for spec in ${LAYERS:-GetUp_Front_Primitive:4 GetUp_Back_Primitive:4 Kick_Long_Primitive:2}; do
-  layer=${spec%%:*}; scen=${spec##*:}
+  IFS=: read -r layer scen extra <<<"$spec"
+  IFS=, read -r -a overrides <<<"${extra:-}"
   if [ "$(cat "$root/$layer.rc" 2>/dev/null)" != 0 ]; then
     left=$(( deadline - $(date +%s) - 15 ))
     [ "$left" -lt 60 ] && break
@@ -24,7 +30,7 @@ for spec in ${LAYERS:-GetUp_Front_Primitive:4 GetUp_Back_Primitive:4 Kick_Long_P
     t0=$(date +%s)
     timeout -s KILL "$left" $timer \
       python3 scripts/train.py curriculum=oll2014 "layers=[$layer]" budget.scenarios="$scen" \
-      checkpoint_every=10 progress=false tensorboard=false run_dir="$root/$layer" \
+      "${overrides[@]}" checkpoint_every=10 progress=false tensorboard=false run_dir="$root/$layer" \
       >>"$root/$layer.log" 2>&1
     echo $? >"$root/$layer.rc"
     echo "$(( $(date +%s) - t0 ))_s_this_call" >>"$root/$layer.time"
@@ -39,5 +45,5 @@ for spec in ${LAYERS:-GetUp_Front_Primitive:4 GetUp_Back_Primitive:4 Kick_Long_P
     tail -c 300 "$root/$layer.eval.json" 2>/dev/null; echo
   fi
 done
-tar czf "$OUT/reruns16.tgz" "$root"
+tar czf "$OUT/$(basename "$root").tgz" "$root"
 ls -la "$root"
