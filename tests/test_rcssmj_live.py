@@ -199,9 +199,12 @@ def test_t1_walks_forward(t1_walk, t1):
     dx, dy = end[0] - start[0], end[1] - start[1]
     z_min = min(p[2] for p, _, w in trace if w)
     up_min = min(u for _, u, _ in trace)
+    w, x, y, z = agent.last.torso_quat
+    yaw = math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
     print(f"\nT1 walk 0.3 m/s, {n - walk.ramp - walk.settle} cycles: dx {dx:.3f} m, "
-          f"dy {dy:.3f} m, torso z min {z_min:.3f} m, up_z min {up_min:.3f}; "
-          f"{stats.cycles} cycles in {stats.wall_s:.1f} s ({stats.cycles_per_s:.1f}/s)")
+          f"dy {dy:.3f} m, yaw at the end {yaw:.3f} rad, torso z min {z_min:.3f} m, up_z min "
+          f"{up_min:.3f}; {stats.cycles} cycles in {stats.wall_s:.1f} s "
+          f"({stats.cycles_per_s:.1f}/s)")
     assert stats.cycles == n
     assert start[0] == pytest.approx(FIELD_START[0], abs=0.2)  # the move took effect
     assert dx > 1.0  # MuJoCo C: 1.21 m
@@ -315,8 +318,8 @@ def test_t1_placed_lying_runs_the_getup_for_its_side(getup_runs, down):
 
 
 @pytest.mark.xfail(strict=True, reason="the library's t1_getup_front / t1_getup_back do not "
-                   "get up yet (docs/league.md: not in MuJoCo C either); on the server the "
-                   "torso rises to about 0.35 m (front) / 0.24 m (back) and falls back")
+                   "get up yet (docs/league.md; not in MuJoCo C either): on the server the "
+                   "torso never stays upright above 85 % of the stand height for 1 s")
 @pytest.mark.parametrize("down", [True, False], ids=["front", "back"])
 def test_t1_gets_up_after_being_placed_lying(getup_runs, down):
     """What the getup must do: upright (30 deg) above 85 % of the stand height for 1 s,

@@ -475,3 +475,28 @@ def test_skill_policy_reads_the_params_folder(tmp_path):
         load_skill_policy(t1, "kick", str(tmp_path))
     with pytest.raises(ValueError, match="unknown skill 'dance'"):
         load_player(t1, None, "dance")
+
+
+def test_stand_first_holds_the_stand_before_the_skill():
+    """``play.py --stand-first N``: N cycles of the stand pose, then the skill; the delayed
+    kick resumes with the stand after a getup, as the kick itself does; negative N refused."""
+    from envs.agents.rcssmj.play import main, parser
+    from envs.agents.rcssmj.policies import load_player
+
+    assert parser().parse_args(["--stand-first", "50"]).stand_first == 50
+    with pytest.raises(SystemExit):
+        main(["--stand-first", "-1"])
+    t1 = robot_spec("T1")
+    p = Perception(time=0.0, joint_pos={s: 0.0 for s in t1.sensors.values()})
+    stand = stand_policy(t1).commands
+    plain = load_player(t1, None, "kick", getups=False)
+    delayed = load_player(t1, None, "kick", getups=False, stand_first=3)
+    first = plain(p)
+    assert first != stand  # the kick moves at once ...
+    assert [delayed(p) for _ in range(3)] == [stand] * 3  # ... after 3 cycles of stand here
+    assert delayed(p) == first
+    assert delayed.resume is delayed.main.after  # after a getup: the stand, not the kick
+    from envs.agents.rcssmj.policies import Delayed
+
+    assert isinstance(delayed.main, Delayed)
+    assert not isinstance(load_player(t1, None, "stand", stand_first=3).main, Delayed)

@@ -39,6 +39,9 @@ def parser() -> argparse.ArgumentParser:
                    help="walk request: m/s forward, m/s left, rad/s (default 0.3 0 0)")
     p.add_argument("--kick-foot", default="left", choices=("left", "right"))
     p.add_argument("--no-getup", action="store_true", help="do not get up after a fall")
+    p.add_argument("--stand-first", type=int, default=0, metavar="N",
+                   help="stand N cycles before the skill (time for a trainer to place the "
+                        "robot and the ball on the monitor port)")
     p.add_argument("--host", default="127.0.0.1")
     p.add_argument("--port", type=int, default=60000, help="the server's agent port")
     p.add_argument("--team", default="oll")
@@ -55,7 +58,7 @@ def parser() -> argparse.ArgumentParser:
 def play(args) -> dict:
     robot = robot_spec(args.robot)
     player = load_player(robot, args.params, args.skill, tuple(args.walk), args.kick_foot,
-                         getups=not args.no_getup)
+                         getups=not args.no_getup, stand_first=args.stand_first)
     with AgentClient(robot, args.host, args.port, args.team, args.unum, args.timeout) as ag:
         first = ag.wait_first_perception()
         stats = ag.run(player, cycles=args.cycles)
@@ -77,6 +80,8 @@ def main(argv=None) -> int:
     args = parser().parse_args(argv)
     if args.cycles is not None and args.cycles < 0:
         parser().error("--cycles must be >= 0")
+    if args.stand_first < 0:
+        parser().error("--stand-first must be >= 0")
     try:
         result = play(args)
     except (OSError, ConnectionError, ProtocolError, ValueError) as e:

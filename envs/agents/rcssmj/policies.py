@@ -271,6 +271,29 @@ def load_skill_policy(robot: RobotSpec, skill: str, params_dir: str | None = Non
     return SkillPolicy(robot, compiled, source=src, after=after)
 
 
+class Delayed:
+    """``first`` for ``cycles`` cycles, then ``then`` (e.g. stand while a trainer places the
+    robot and the ball, then kick). ``after`` is ``then``'s, so a Player resumes a delayed
+    one-shot skill with what follows it."""
+
+    def __init__(self, first, then, cycles: int):
+        self.first, self.then, self.cycles_first = first, then, int(cycles)
+        self.source = getattr(then, "source", "delayed")
+        if hasattr(then, "after"):
+            self.after = then.after
+        self.reset()
+
+    def reset(self) -> None:
+        self.k = 0
+        for p in (self.first, self.then):
+            if hasattr(p, "reset"):
+                p.reset()
+
+    def __call__(self, perception):
+        self.k += 1
+        return (self.first if self.k <= self.cycles_first else self.then)(perception)
+
+
 # -- the player --------------------------------------------------------------------------
 def face_down(perception) -> bool:
     """Lying on the front: the torso's forward (x) axis points below the horizon."""
@@ -333,11 +356,12 @@ class Player:
 
 def load_player(robot: RobotSpec, params_dir: str | None = None, skill: str = "stand",
                 walk_command=(0.3, 0.0, 0.0), kick_foot: str = "left",
-                getups: bool = True) -> Player:
+                getups: bool = True, stand_first: int = 0) -> Player:
     """What ``scripts/play.py --skill`` runs: ``stand`` (hold the stand), ``walk`` (the walk
     engine at ``walk_command``), ``getup`` (stand; lying, get up), ``kick`` (the kick once
     from the pose it starts in, then stand); with ``getups`` every one of them gets up
-    after a fall (only the T1 has getup skills)."""
+    after a fall (only the T1 has getup skills). ``stand_first`` cycles of stand come first
+    (time for a trainer to place the robot and the ball)."""
     if skill not in SKILLS:
         raise ValueError(f"unknown skill {skill!r}; known: {', '.join(SKILLS)}")
     stand = load_policy(robot, params_dir)
@@ -350,6 +374,8 @@ def load_player(robot: RobotSpec, params_dir: str | None = None, skill: str = "s
                                  which=f"{robot.model}_KICK_{kick_foot.upper()}", after=stand)
     else:
         main = stand
+    if stand_first > 0 and main is not stand:
+        main = Delayed(stand, main, stand_first)
     table = {}
     if getups or skill == "getup":
         try:
