@@ -247,11 +247,13 @@ def write_card(card: dict, out_dir: str) -> list:
 
 
 def is_robot_curriculum(curriculum) -> bool:
-    """Whether any layer of ``curriculum`` trains a task of ``envs.tasks`` (the Nao's)."""
+    """Whether any layer of ``curriculum`` trains a task of ``envs.tasks`` (the Nao's; the
+    Booster robots' tasks, ``envs.booster.tasks``, are not the card's)."""
     from oll import tasks as task_registry
 
     decls = task_registry.declarations()
-    return any(layer.task in decls and decls[layer.task].build.__module__.startswith("envs.")
+    return any(layer.task in decls
+               and decls[layer.task].build.__module__.startswith("envs.tasks.")
                for layer in curriculum.layers.values())
 
 

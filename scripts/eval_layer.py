@@ -30,7 +30,8 @@ def main(argv=None):
     p.add_argument("--params", nargs="*", default=[], help="parameter files, applied in order")
     p.add_argument("--scenarios", type=int, default=32)
     p.add_argument("--seed", type=int, default=20261213)
-    p.add_argument("--body-type", type=int, default=0)
+    p.add_argument("--body-type", type=int, default=None,
+                   help="Nao body type 0-4 (default: the layer's own, else 0)")
     p.add_argument("--physics", default="",
                    help="physics options as in task_options.physics, e.g. iterations=1,"
                         "floor_contacts=legs (docs/benchmarks.md)")

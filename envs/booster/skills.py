@@ -7,8 +7,10 @@ the target as the engine does for the Nao (q + s (t - q)), with our stand gains 
 ``gain_scale``. After the skill the robot holds the stand pose (stand gains).
 
 Starts (all physical, nothing placed in a pose it could not reach):
-- :func:`lie_down`: stand, pitch the robot at 2 rad/s forward (face down) or backward (face
-  up) and let it fall and settle for 3 s under a limp stand pose (gains x0.2 / x0.5);
+- :func:`lie_down`: stand, pitch the robot forward (face down) or backward (face up), by
+  default at 2 rad/s, optionally with a sideways roll rate, and let it fall and settle for
+  3 s under a limp stand pose (gains x0.2 / x0.5); :data:`FALLS` are the (pitch rate, roll
+  rate) starts the getups are measured from;
 - :func:`stand_behind_ball`: stand with the torso at the skill's ``ballpose`` from the
   ball, soles on the floor; refuses a ballpose whose foot comes within 1 cm of the ball.
 
@@ -58,10 +60,18 @@ def torso_up(sim: CSim) -> float:
     return float(sim.d.xmat[sim.torso][8])
 
 
-def lie_down(sim: CSim, face_down: bool, seconds: float = 3.0) -> None:
+# (pitch rate, roll rate) rad/s of the falls the getups start from: pushes of different
+# strength, straight and with a sideways tilt either way
+FALLS = ((2.0, 0.0), (1.0, 0.0), (3.0, 0.0), (2.0, 1.0), (2.0, -1.0),
+         (1.5, 0.5), (2.5, -0.5), (3.0, 1.0))
+
+
+def lie_down(sim: CSim, face_down: bool, seconds: float = 3.0, pitch_rate: float = 2.0,
+             roll_rate: float = 0.0) -> None:
     """Fall from the stand onto the front or the back and come to rest (see module doc)."""
     sim.reset()
-    sim.d.qvel[4] = 2.0 if face_down else -2.0  # torso free joint: pitch rate about y
+    sim.d.qvel[4] = pitch_rate if face_down else -pitch_rate  # torso free joint: about y
+    sim.d.qvel[3] = roll_rate  # about x: a sideways tilt
     base = stand_command(sim.robot)
     sim.run(seconds, base.replace(kp=base.kp * 0.2, kd=base.kd * 0.5))
     fwd_z = sim.d.xmat[sim.torso][6]  # z component of the torso's x (forward) axis
@@ -167,14 +177,15 @@ def stand_height(robot: str) -> float:
 
 
 def measure_getup(robot: str, name: str, face_down: bool, theta=None, null=False,
-                  hold: float = 2.0) -> dict:
-    """Lie down, run the library getup `name`, report the getup time and the trace."""
+                  hold: float = 2.0, fall=(2.0, 0.0), skill=None, sim=None) -> dict:
+    """Lie down after the fall `fall` (pitch rate, roll rate), run the library getup `name`
+    (or the compiled `skill`), report the getup time and the trace."""
     from envs.booster.model import build_model
     from envs.skills.compiler import load_skill
 
-    skill = load_skill(name, robot=robot)
-    sim = CSim(build_model(robot), robot)
-    lie_down(sim, face_down)
+    skill = load_skill(name, robot=robot) if skill is None else skill
+    sim = CSim(build_model(robot), robot) if sim is None else sim
+    lie_down(sim, face_down, pitch_rate=fall[0], roll_rate=fall[1])
     tr = run_skill(sim, skill, theta, hold=hold, null=null)
     return {"getup_time": getup_time(tr, robot), "skill_s": tr["skill_cycles"] * CYCLE,
             "trace": tr}
@@ -212,6 +223,22 @@ def foot_ball_gap_at(robot: str, skill, theta=None) -> float:
     return foot_ball_gap(sim)
 
 
+GETUP_WINDOW = 6.0  # s: lying -> standing (for STAY_UP s) within this
+
+
+def getup_times(robot: str, name: str, face_down: bool, falls=FALLS, theta=None) -> list:
+    """Getup time (s, or None) from each fall; traces run to GETUP_WINDOW + STAY_UP s."""
+    from envs.booster.model import build_model
+    from envs.skills.compiler import load_skill
+
+    skill = load_skill(name, robot=robot)
+    sim = CSim(build_model(robot), robot)
+    n = len(skill_targets(skill, theta, sim.q)[0])
+    hold = max(GETUP_WINDOW + STAY_UP - n * CYCLE, 0.0)
+    return [measure_getup(robot, name, face_down, theta, hold=hold, fall=f, skill=skill,
+                          sim=sim)["getup_time"] for f in falls]
+
+
 if __name__ == "__main__":
     import time
 
@@ -219,10 +246,10 @@ if __name__ == "__main__":
         for nm, down in ((f"{rob.lower()}_getup_front", True), (f"{rob.lower()}_getup_back", False)):
             try:
                 t0 = time.time()
-                r = measure_getup(rob, nm, down)
+                ts = getup_times(rob, nm, down)
             except FileNotFoundError:
                 continue
-            print(nm, "getup time", r["getup_time"], "s; skill", r["skill_s"], "s; wall",
+            print(nm, "getup times (s) from the falls", FALLS, ":", ts, "wall",
                   round(time.time() - t0, 2), "s")
         try:
             t0 = time.time()

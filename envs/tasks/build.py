@@ -6,16 +6,18 @@ import contextlib
 import io
 
 
-def build_layer(curriculum_path: str, layer_name: str, physics: str = "", body_type: int = 0,
-                task_options: dict | None = None, **budget):
+def build_layer(curriculum_path: str, layer_name: str, physics: str = "",
+                body_type: int | None = None, task_options: dict | None = None, **budget):
     """(curriculum, layer, task options, task) of one layer of a curriculum file, with
     ``budget`` overrides (``scenarios=64``, ``population=...``) applied to that layer only and
-    ``physics`` given as ``key=value,...`` and ``task_options`` over the layer's own. An
-    unknown layer is a ``SystemExit`` naming them."""
+    ``physics`` given as ``key=value,...`` and ``task_options`` over the layer's own. The
+    curriculum is built as ``scripts/train.py`` builds it (``oll.config.build_curriculum``:
+    its own ``task_packages`` join the task packages); ``body_type`` (a Nao option) is passed
+    to the task only when given. An unknown layer is a ``SystemExit`` naming them."""
     import yaml
 
     from oll import tasks
-    from oll.curriculum import Curriculum
+    from oll.config import build_curriculum
 
     with open(curriculum_path) as f:
         spec = yaml.safe_load(f)
@@ -24,10 +26,12 @@ def build_layer(curriculum_path: str, layer_name: str, physics: str = "", body_t
         raise SystemExit(f"error: unknown layer {layer_name!r}; layers: {names}")
     over = {k: v for k, v in budget.items() if v is not None}
     spec["layers"] = [dict(l, **over) if l["name"] == layer_name else l for l in spec["layers"]]
-    blocks = tasks.provided_blocks(list(spec.get("blocks") or {}), body_type=body_type)
-    cur = Curriculum.from_dict(spec, blocks=blocks)
+    cur = build_curriculum(spec, task_options=None if body_type is None
+                           else {"body_type": body_type})
     layer = cur.layers[layer_name]
-    options = {"body_type": body_type, **dict(layer.task_options), **dict(task_options or {})}
+    options = {**dict(layer.task_options), **dict(task_options or {})}
+    if body_type is not None:
+        options["body_type"] = body_type
     if physics:
         options["physics"] = dict(parse_option(kv, "--physics") for kv in physics.split(","))
     with contextlib.redirect_stdout(io.StringIO()):  # "Failed to import warp"
