@@ -71,7 +71,7 @@ def test_the_sampler_builds_the_kind_it_is_given(stratified):
     sample = jax.jit(task.info["sample_start"])
     key = jax.random.PRNGKey(3)
     q_push, v_push, _ = sample(theta, key, jnp.float32(0.1))
-    q_walk, v_walk, _ = sample(theta, key, jnp.float32(0.6))
+    q_walk, _, _ = sample(theta, key, jnp.float32(0.6))
     q_lie, v_lie, _ = sample(theta, key, jnp.float32(0.9))
     assert np.allclose(np.asarray(v_lie), 0.0)  # placed lying: at rest
     assert np.abs(np.asarray(v_push)).max() > 0.1  # tipped over

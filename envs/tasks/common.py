@@ -306,7 +306,7 @@ def mean_over_scenarios(one: Callable, n_scenarios: int):
 
 
 def make_evaluator(mx, n_cycles: int, start_fn: Callable, fitness_fn: Callable,
-                   recorder: Recorder, n_scenarios: int, scenarios_fn: Callable = None):
+                   recorder: Recorder, n_scenarios: int, scenarios_fn: Callable | None = None):
     """``evaluate(theta, key, run=True)``: start states from ``start_fn(theta, scenario) ->
     (data, policy_state)`` per scenario, a rollout each, ``fitness_fn(traj, theta) -> (f,
     metrics)`` per scenario, averaged over scenarios (plus the scenarios' ``fitness_min`` and
