@@ -261,14 +261,22 @@ def load_skill_policy(robot: RobotSpec, skill: str, params_dir: str | None = Non
     """Library skill ``<model>_<skill>`` (e.g. ``t1_kick``; ``which`` picks one of the file's
     skills, e.g. ``T1_KICK_RIGHT``), its defaults overridden by ``<params>/<that
     name>.params`` when that file exists."""
+    compiled, src = load_library_skill(robot.model, skill, params_dir, which)
+    return SkillPolicy(robot, compiled, source=src, after=after)
+
+
+def load_library_skill(model: str, skill: str, params_dir: str | None = None,
+                       which: str | None = None):
+    """(compiled skill, source): library ``<model>_<skill>`` with ``<params>/<that
+    name>.params`` over its defaults when that file exists (what :func:`load_skill_policy`
+    plays; envs.agents.rcssmj.gap measures the same skill in MJX and MuJoCo C)."""
     from envs.skills.compiler import load_skill
 
-    name = skill_library_name(robot.model, skill)
+    name = skill_library_name(model, skill)
     path = _param_path(params_dir, f"{name}.params")
-    compiled = load_skill(name, robot=robot.model, which=which,
+    compiled = load_skill(name, robot=model, which=which,
                           extra_param_files=[path] if path else [])
-    src = f"{name}{'/' + which if which else ''} ({path or 'library defaults'})"
-    return SkillPolicy(robot, compiled, source=src, after=after)
+    return compiled, f"{name}{'/' + which if which else ''} ({path or 'library defaults'})"
 
 
 class Delayed:
