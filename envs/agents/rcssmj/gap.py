@@ -1,8 +1,8 @@
 """The sim-to-sim gap of the Booster T1: the same parameters measured in three places.
 
-Places: ``mjx`` (our model's MJX variant, primitive colliders, as the T1 training tasks
-build it: ``envs.booster.tasks.common.world`` / ``rollout``), ``c`` (our model in MuJoCo C,
-``envs.booster``) and ``server`` (RCSSServerMJ 0.2.1, live, its own MuJoCo 3.5; started
+Places: ``mjx`` (our model's ``mjx=True`` variant as the T1 training tasks build it:
+``envs.booster.tasks.common.world`` / ``rollout``; explicit contact pairs, 4 / 8 solver
+iterations, no air), ``c`` (our model in MuJoCo C, ``envs.booster``) and ``server`` (RCSSServerMJ 0.2.1, live, its own MuJoCo 3.5; started
 here on loopback by ``ServerProcess``). Why: every T1 layer is learned in MJX and played on
 the server; these numbers say how far a result moves on the way, and which gap a training
 scenario sampler must cover.
