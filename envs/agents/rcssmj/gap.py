@@ -2,15 +2,17 @@
 
 Places: ``mjx`` (our model's ``mjx=True`` variant as the T1 training tasks build it:
 ``envs.booster.tasks.common.world`` / ``rollout``; explicit contact pairs, 4 / 8 solver
-iterations, no air), ``c`` (our model in MuJoCo C, ``envs.booster``) and ``server`` (RCSSServerMJ 0.2.1, live, its own MuJoCo 3.5; started
-here on loopback by ``ServerProcess``). Why: every T1 layer is learned in MJX and played on
-the server; these numbers say how far a result moves on the way, and which gap a training
-scenario sampler must cover.
+iterations, no air), ``c`` (our model in MuJoCo C, ``envs.booster``) and ``server``
+(RCSSServerMJ 0.2.1, live, its own MuJoCo 3.5; started here on loopback by
+``ServerProcess``). Why: every T1 layer is learned in MJX and played on the server; these
+numbers say how far a result moves on the way, and which gap a training scenario sampler
+must cover.
 
-Parameters: one set for all places, read as ``scripts/play.py`` reads them (:func:`load_params`):
-the library's ``envs/skills/library/t1_{kick,getup_front,getup_back}.params`` and
-``envs/walk_params/t1.txt``, each overridden by the file of the same name in ``--params DIR``
-(``T1_walk.txt``, ``t1_kick.params``, ...).
+Parameters: one set for all places, read as ``scripts/play.py`` reads them
+(:func:`load_params`): the library's
+``envs/skills/library/t1_{kick,getup_front,getup_back}.params`` and
+``envs/walk_params/t1.txt``, each overridden by the file of the same name in
+``--params DIR`` (``T1_walk.txt``, ``t1_kick.params``, ...).
 
 Measurements (one definition each, applied to every place's per-cycle record; the state at
 the end of each 20 ms cycle):
@@ -26,8 +28,8 @@ the end of each 20 ms cycle):
   server placed, 50 cycles of stand, the ball placed at the ballpose from the torso), 10
   cycles standing, then T1_KICK_LEFT and the stand to 3 s after the skill's start. Ball
   forward / sideways: its displacement from the skill's start along the field's +x / +y
-  (the ballpose's frame); standing at the end: ``envs.booster.skills.standing`` in the last cycle; fell:
-  ``common.fallen`` after the skill's start. MJX and C also give the t1_kick task's score
+  (the ballpose's frame); standing at the end: ``envs.booster.skills.standing`` in the
+  last cycle; fell: ``common.fallen`` after the skill's start. MJX and C also give the t1_kick task's score
   (``envs.booster.tasks.kick.score``: it needs the robot-ball gaps, which the server does
   not report).
 - getup front / back (:func:`getup_measure`): the same fall everywhere, the one the server
