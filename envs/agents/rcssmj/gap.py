@@ -29,9 +29,9 @@ the end of each 20 ms cycle):
   cycles standing, then T1_KICK_LEFT and the stand to 3 s after the skill's start. Ball
   forward / sideways: its displacement from the skill's start along the field's +x / +y
   (the ballpose's frame); standing at the end: ``envs.booster.skills.standing`` in the
-  last cycle; fell: ``common.fallen`` after the skill's start. MJX and C also give the t1_kick task's score
-  (``envs.booster.tasks.kick.score``: it needs the robot-ball gaps, which the server does
-  not report).
+  last cycle; fell: ``common.fallen`` after the skill's start. MJX and C also give the
+  t1_kick task's score (``envs.booster.tasks.kick.score``: it needs the robot-ball gaps,
+  which the server does not report).
 - getup front / back (:func:`getup_measure`): the same fall everywhere, the one the server
   can make: the robot placed lying (torso at z 0.25 m pitched +-90 deg, every joint zero,
   at rest; the server's ``move3d``), 3 s (150 cycles) under the limp stand (gains x0.2 /
