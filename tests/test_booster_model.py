@@ -106,12 +106,47 @@ def test_mjx_variant_puts_with_primitive_pairs_only(robot):
     assert not np.any(m.geom_contype | m.geom_conaffinity)  # explicit pairs only
     assert m.nmesh == 0
     n_coll = int(np.sum(m.geom_group == 3))
-    assert m.npair == 2 * n_coll + 1  # every collider - floor and - ball, ball - floor
+    # every collider - floor and - ball, ball - floor; the two foot boxes touch the floor
+    # through 4 sole spheres each instead (mjx_soles="corners")
+    assert m.npair == 2 * n_coll + 1 + 2 * (4 - 1)
     for i in range(m.npair):
         t = sorted((m.geom_type[m.pair_geom1[i]], m.geom_type[m.pair_geom2[i]]))
         assert has_collision_fn(GeomType(t[0]), GeomType(t[1])), m.pair(i).name
-    feet = build_model(robot, mjx=True, floor_contacts="feet")
-    assert feet.npair == 2
+    assert build_model(robot, mjx=True, floor_contacts="feet").npair == 8
+    box = build_model(robot, with_ball=True, mjx=True, mjx_soles="box")
+    assert box.npair == 2 * n_coll + 1
+    assert build_model(robot, mjx=True, floor_contacts="feet", mjx_soles="box").npair == 2
+
+
+@pytest.mark.parametrize("robot", ROBOTS)
+def test_mjx_sole_spheres_sit_inside_the_foot_box_on_its_sole(robot):
+    """Four massless spheres per foot, inside the box, their lowest points on its sole: the
+    robot's mass, colliders and stand height are the box model's."""
+    from envs.booster.model import FEET, SOLE_GROUP, SOLE_SPHERE
+
+    m = build_model(robot, mjx=True)
+    box = build_model(robot, mjx=True, mjx_soles="box")
+    assert m.body_mass.sum() == pytest.approx(box.body_mass.sum(), abs=1e-9)
+    np.testing.assert_allclose(m.key("stand").qpos, box.key("stand").qpos, atol=1e-12)
+    d = mujoco.MjData(m)
+    d.qpos[:] = m.key("stand").qpos
+    mujoco.mj_kinematics(m, d)
+    for foot in FEET[robot]:
+        b = m.body(foot).id
+        spheres = [g for g in range(m.ngeom) if m.geom_bodyid[g] == b
+                   and m.geom_group[g] == SOLE_GROUP]
+        boxes = [g for g in range(m.ngeom) if m.geom_bodyid[g] == b and m.geom_group[g] == 3]
+        assert len(spheres) == 4 and len(boxes) == 1
+        g0 = boxes[0]
+        half = m.geom_size[g0]
+        for g in spheres:
+            assert m.geom_size[g, 0] == SOLE_SPHERE and m.geom_condim[g] == m.geom_condim[g0]
+            local = m.geom_pos[g] - m.geom_pos[g0]  # identity box quats on both robots
+            assert np.all(np.abs(local[:2]) <= half[:2] - SOLE_SPHERE + 1e-9)
+            assert local[2] - SOLE_SPHERE == pytest.approx(-half[2], abs=1e-9)
+        # the soles stand on the floor: lowest sphere point at the stand's lowest corner
+        assert min(d.geom_xpos[g][2] for g in spheres) - SOLE_SPHERE == pytest.approx(0.0,
+                                                                                      abs=1e-3)
 
 
 @pytest.mark.parametrize("robot", ROBOTS)
@@ -157,6 +192,8 @@ def test_bad_input_gives_one_line_errors(tmp_path, monkeypatch, capsys):
         build_model("T2")
     with pytest.raises(ValueError, match="floor_contacts"):
         build_model("T1", mjx=True, floor_contacts="hands")
+    with pytest.raises(ValueError, match="^mjx_soles must be 'corners' or 'box', not 'toes'$"):
+        build_model("T1", mjx=True, mjx_soles="toes")
     monkeypatch.setenv("OLL_CACHE", str(tmp_path))
     with pytest.raises(assets.MissingAsset) as e:
         server_world("K1")
@@ -203,3 +240,48 @@ def test_mjx_stands_for_two_seconds(robot):
     c = CSim(m, robot).run(2.0)
     np.testing.assert_allclose(q, c["q"], atol=0.01)
     np.testing.assert_allclose(pos, c["torso_pos"], atol=0.005)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("soles", ["corners", "box"])
+def test_mjx_follows_mujoco_c_through_a_walk(soles):
+    """The T1's C walk (0.3 m/s, our MuJoCo C model) replayed open loop in MJX: its own
+    per-cycle joint targets from the same start for 6 s. With the sole spheres MJX walks
+    with C (measured: torso x 0.655 m against 0.650 m, torso z at most 21 mm apart, lowest
+0.568 m against 0.569 m); with MJX's own
+    box-plane contact (1 mm manifold skin) it falls or its state goes non-finite (measured:
+    non-finite under these targets; with the targets of the MJX variant's own C walk it fell
+    backward, torso z 0.359 m at 1 s), the reason for ``mjx_soles``."""
+    import jax
+    import jax.numpy as jnp
+    from mujoco import mjx
+
+    from envs.booster import walk as W
+    from envs.booster.servo import MotorCommand, cycle_mjx, joints
+    from envs.walk import load_walk_params
+
+    params = load_walk_params("T1")
+    c_model = build_model("T1")
+    r = W.walk_in_c("T1", params, np.tile([0.3, 0.0, 0.0], (300, 1)), settle=0, m=c_model)
+    sim = CSim(c_model, "T1")
+    q0 = W.engine_stand_qpos(sim, W.WalkEngine.from_model(c_model, robot="T1"), params)
+    m = build_model("T1", mjx=True, mjx_soles=soles)
+    mx, J, torso = mjx.put_model(m), joints(m, "T1"), m.body("torso").id
+    kp, kd = (jnp.asarray(g, jnp.float32) for g in W.walk_gains("T1"))
+    d0 = mjx.forward(mx, mjx.make_data(mx).replace(qpos=jnp.asarray(q0, jnp.float32)))
+
+    def body(d, target):
+        d = cycle_mjx(mx, d, MotorCommand(q=target, kp=kp, kd=kd), J)
+        return d, d.xpos[torso]
+
+    pos = np.asarray(jax.jit(lambda d, T: jax.lax.scan(body, d, T)[1])(
+        d0, jnp.asarray(r["targets"], jnp.float32)))
+    print(f"\n{soles}: MJX torso x {pos[-1, 0]:.3f} z min {pos[:, 2].min():.3f}; "
+          f"C x {r['pos'][-1, 0]:.3f} z min {r['pos'][:, 2].min():.3f}")
+    if soles == "corners":
+        assert abs(pos[-1, 0] - r["pos"][-1, 0]) < 0.03
+        assert np.abs(pos[:, 2] - r["pos"][:, 2]).max() < 0.03
+        assert pos[:, 2].min() > 0.55
+    else:
+        assert r["pos"][:, 2].min() > 0.55  # C walked ...
+        assert not np.all(np.isfinite(pos)) or np.nanmin(pos[:, 2]) < 0.3  # ... MJX did not

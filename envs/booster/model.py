@@ -20,6 +20,15 @@ T1's excludes); the K1's six mesh colliders use the convex hulls of their meshes
 colliders become boxes of the hulls' bounding boxes; all contacts become explicit pairs
 robot collider - floor (`floor_contacts`: "all" or "feet") and robot collider - ball, plus
 ball - floor; no self-collision; no fluid forces. docs/league.md lists what this changes.
+
+Foot soles in MJX (`mjx_soles`): MJX collides a box with a plane through a contact manifold
+that keeps only the corners within 1 mm of the deepest one, where MuJoCo C keeps every
+penetrating corner; with the soft floor contact a standing sole sinks 7-10 mm and tilts by
+more than that across its length, so MJX holds a foot by one or two corners and it pivots
+(the T1's walk falls in MJX and walks in C). With "corners" (the default) each foot box
+touches the floor through four small spheres (`SOLE_SPHERE` radius, inside the box, flush
+with its sole: MJX collides a sphere with a plane exactly), the box itself keeps its ball
+contact; "box" keeps MJX's own box-plane contact.
 """
 from __future__ import annotations
 
@@ -46,6 +55,7 @@ class BuildOptions:
     iterations: int | None = None  # None: 100 for MuJoCo C, 4 for MJX
     ls_iterations: int | None = None  # None: 50 for MuJoCo C, 8 for MJX
     floor_contacts: str = "all"  # mjx only: "all" colliders or the "feet" touch the floor
+    mjx_soles: str = "corners"  # mjx only: feet touch the floor by 4 "corners" or the "box"
     ball_pos: tuple = (1.0, 0.0)  # ball start (x, y) on the floor
     fluid: bool | None = None  # the server's air (density 1.2, viscosity 2e-5); None: C only
     sensors: bool | None = None  # keep the server's sensors; None: C only
@@ -113,6 +123,8 @@ def build_model(robot: str = "T1", with_ball: bool = False, mjx: bool = False,
     o = dataclasses.replace(options or BuildOptions(), **kw)
     if o.floor_contacts not in ("all", "feet"):
         raise ValueError(f"floor_contacts must be 'all' or 'feet', not {o.floor_contacts!r}")
+    if o.mjx_soles not in ("corners", "box"):
+        raise ValueError(f"mjx_soles must be 'corners' or 'box', not {o.mjx_soles!r}")
     spec = mujoco.MjSpec.from_file(str(assets.robot_xml(robot)))
     colliders = _edit_robot(spec, robot, mjx)
     spec.modelname = f"{robot}-{'mjx' if mjx else 'c'}"
@@ -134,7 +146,12 @@ def build_model(robot: str = "T1", with_ball: bool = False, mjx: bool = False,
             g.contype = g.conaffinity = 0
         feet = FEET[robot]
         for name in colliders:
-            if o.floor_contacts == "all" or spec.geom(name).parent.name in feet:
+            g = spec.geom(name)
+            on_foot = g.parent.name in feet
+            if on_foot and o.mjx_soles == "corners" and g.type == mujoco.mjtGeom.mjGEOM_BOX:
+                for corner in _sole_spheres(g):
+                    spec.add_pair(name=f"{corner}-floor", geomname1=corner, geomname2=FLOOR)
+            elif o.floor_contacts == "all" or on_foot:
                 spec.add_pair(name=f"{name}-floor", geomname1=name, geomname2=FLOOR)
             if with_ball:
                 spec.add_pair(name=f"{name}-ball", geomname1=name, geomname2=BALL)
@@ -145,6 +162,31 @@ def build_model(robot: str = "T1", with_ball: bool = False, mjx: bool = False,
         _set_pair_params(p, m, m.geom(p.geomname1).id, m.geom(p.geomname2).id)
     spec.add_key(name="stand", qpos=stand_qpos(m, robot))
     return spec.compile()
+
+
+SOLE_SPHERE = 0.005  # m: radius of the MJX sole spheres
+
+
+def _sole_spheres(box) -> list[str]:
+    """Four massless spheres at the bottom corners of foot box ``box`` (inset by their
+    radius, their lowest points on the box's sole), with its contact parameters; their
+    names. Not colliders of the robot's group: geometry and clearances stay the box's."""
+    r = SOLE_SPHERE
+    hx, hy, hz = (float(v) for v in box.size[:3])
+    names = []
+    for i, (sx, sy) in enumerate(((1, 1), (1, -1), (-1, 1), (-1, -1))):
+        local = np.array([sx * (hx - r), sy * (hy - r), -hz + r])
+        off = np.zeros(3)
+        mujoco.mju_rotVecQuat(off, local, np.asarray(box.quat, float))
+        name = f"{box.name}_sole{i}"
+        box.parent.add_geom(name=name, type=mujoco.mjtGeom.mjGEOM_SPHERE, size=(r, 0, 0),
+                            pos=np.asarray(box.pos, float) + off, density=0.0, mass=0.0,
+                            contype=0, conaffinity=0, group=SOLE_GROUP,
+                            friction=box.friction, priority=box.priority, condim=box.condim,
+                            solref=box.solref, solimp=box.solimp, solmix=box.solmix,
+                            margin=box.margin, gap=box.gap, rgba=(1, 0, 0, 1))
+        names.append(name)
+    return names
 
 
 def _set_pair_params(p, m: mujoco.MjModel, g1: int, g2: int) -> None:
@@ -201,6 +243,7 @@ def _lowest_point(m, d, bodies) -> float:
 
 
 COLLIDER_GROUP = 3  # the server's "collision" default class (visual meshes are group 2)
+SOLE_GROUP = 4  # the MJX sole spheres (mjx_soles="corners")
 
 
 def robot_colliders(m) -> list[int]:

@@ -376,7 +376,10 @@ def kick_mjx(P: Params, physics=None) -> dict:
 
 
 def getup_mjx(P: Params, face_down: bool, physics=None) -> dict:
+    from envs.booster.tasks.getup import T1GetupConfig
+
     sk = P.skills["getup_front" if face_down else "getup_back"]
+    physics = {**T1GetupConfig.PHYSICS_DEFAULTS, **dict(physics or {})}  # the task's own
     n = LIMP_CYCLES + round(GETUP_SECONDS / CYCLE)
     rec, _ = _mjx_skill_trial(False, sk, lambda sim: lying_qpos(sim, face_down), LIMP_CYCLES,
                               LIMP_SCALE, n, physics)

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
+from typing import ClassVar
 import functools
 import io
 
@@ -44,12 +45,15 @@ GRAVITY = 9.81
 @dataclasses.dataclass(frozen=True)
 class T1TaskConfig:
     """What every T1 task's config has: physics options (``envs.booster.model.BuildOptions``
-    overrides, e.g. ``{"iterations": 2}``), completed by ``resolve()``."""
+    overrides, e.g. ``{"iterations": 2}``), completed by ``resolve()`` over the family's own
+    ``PHYSICS_DEFAULTS`` (the getups need more solver iterations than the MJX default)."""
 
+    PHYSICS_DEFAULTS: ClassVar[dict] = {}
     physics: dict = dataclasses.field(default_factory=dict)
 
     def resolve(self):
-        return dataclasses.replace(self, physics=resolve_physics(self.physics))
+        return dataclasses.replace(
+            self, physics=resolve_physics({**self.PHYSICS_DEFAULTS, **dict(self.physics or {})}))
 
 
 def resolve_physics(physics) -> dict:

@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from typing import ClassVar
 
 import jax
 import jax.numpy as jnp
@@ -51,6 +52,10 @@ def score(standing, start, window: float):
 
 @dataclasses.dataclass(frozen=True)
 class T1GetupConfig(common.T1TaskConfig):
+    # MJX at its default 4 / 8 solver iterations loses a lying T1's state (non-finite, the
+    # torso thrown to 1.7 m) in the back getup; at 20 / 20 it follows MuJoCo C (torso peak
+    # 0.88 m against 0.80 m, score -5.78 against -5.70: docs/league.md, the gap table)
+    PHYSICS_DEFAULTS: ClassVar[dict] = {"iterations": 20, "ls_iterations": 20}
     face_down: bool = True
     skill: str = "t1_getup_front"  # library skill (envs/skills/library/<skill>.skl)
     block: str = ""  # registry block of its parameters ("" = the skill's name)
