@@ -14,9 +14,12 @@
 # folder of the run folders. The GetUp_Front redo (docs/results.md, 2026-12-23):
 #   ROOT=runs/reruns23 LAYERS="GetUp_Front_Primitive:8:+task_options.stratified=true \
 #     Kick_Long_Primitive:2" bash results/reruns_2026-12-16/gpu_reruns.sh 560
+# CURRICULUM (default oll2014) names configs/curriculum/<name>.yaml, e.g. the T1's walk:
+#   CURRICULUM=t1 ROOT=runs/t1 LAYERS="T1_Walk_ToTarget:16" bash results/reruns_2026-12-16/gpu_reruns.sh 560
 set -u
 deadline=$(( $(date +%s) + ${1:-540} ))
 root=${ROOT:-runs/reruns16}
+cur=${CURRICULUM:-oll2014}
 mkdir -p "$root"
 export PYTHONUNBUFFERED=1
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader | tee "$OUT/card.txt"
@@ -29,7 +32,7 @@ for spec in ${LAYERS:-GetUp_Front_Primitive:4 GetUp_Back_Primitive:4 Kick_Long_P
     timer=""; [ -x /usr/bin/time ] && timer="/usr/bin/time -f %e_s_wall -a -o $root/$layer.time"
     t0=$(date +%s)
     timeout -s KILL "$left" $timer \
-      python3 scripts/train.py curriculum=oll2014 "layers=[$layer]" budget.scenarios="$scen" \
+      python3 scripts/train.py curriculum="$cur" "layers=[$layer]" budget.scenarios="$scen" \
       "${overrides[@]}" checkpoint_every=10 progress=false tensorboard=false run_dir="$root/$layer" \
       >>"$root/$layer.log" 2>&1
     echo $? >"$root/$layer.rc"
@@ -39,7 +42,8 @@ for spec in ${LAYERS:-GetUp_Front_Primitive:4 GetUp_Back_Primitive:4 Kick_Long_P
   if [ "$(cat "$root/$layer.rc")" = 0 ] && [ ! -s "$root/$layer.eval.json" ]; then
     left=$(( deadline - $(date +%s) - 10 ))
     [ "$left" -lt 40 ] && break
-    timeout -s KILL "$left" python3 scripts/eval_layer.py --layer "$layer" --scenarios 64 \
+    timeout -s KILL "$left" python3 scripts/eval_layer.py --curriculum "configs/curriculum/$cur.yaml" \
+      --layer "$layer" --scenarios 64 \
       --seed 20261215 --params "$root/$layer/params/$layer.txt" --json \
       > "$root/$layer.eval.json" 2> "$root/$layer.eval.err" || rm -f "$root/$layer.eval.json"
     tail -c 300 "$root/$layer.eval.json" 2>/dev/null; echo
