@@ -2,8 +2,10 @@
 evaluation's scenarios hold each kind of start in proportion to its share (4 scenarios: 2
 pushed, 1 out of walking, 1 placed lying) while the kind uniforms together stay uniform,
 the sampler builds the kind it is given, the option is part of the resolved config (so it
-is part of a run's identity), and the stratified evaluator runs. Without it the kinds are
-drawn from the scenario keys, as before.
+is part of a run's identity), and (``-m slow``: one MJX compile, about 50 s) the stratified
+evaluator runs. Without it the kinds are drawn from the scenario keys, as before; the
+default suite's getup null-policy check (tests/test_task_null_policy.py) runs the same
+evaluator with those kinds.
 """
 import collections
 
@@ -86,6 +88,7 @@ def test_the_option_is_part_of_the_resolved_config():
         _getup(stratifed=True)  # a misspelt option is refused, naming it
 
 
+@pytest.mark.slow
 def test_the_stratified_evaluator_runs_and_the_null_policy_fails(stratified):
     """One compiled evaluation of 4 stratified scenarios: finite, inside [failure, 0], and
     the null policy (hold the start pose) scores the failure value."""

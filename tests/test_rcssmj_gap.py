@@ -22,25 +22,6 @@ from oll import tasks
 
 
 @pytest.fixture(scope="module")
-def t1():
-    """The T1 tasks registered for this module (gap's MJX and fall test import them); the
-    registry as it was afterwards (as tests/test_t1_curriculum.py)."""
-    saved = (dict(tasks._DECLS), list(tasks._BLOCK_PROVIDERS), dict(tasks._packages))
-    before = set(sys.modules)
-    import envs.booster.tasks  # noqa: F401
-
-    yield
-    tasks._DECLS.clear()
-    tasks._DECLS.update(saved[0])
-    tasks._BLOCK_PROVIDERS[:] = saved[1]
-    tasks._packages.clear()
-    tasks._packages.update(saved[2])
-    for name in set(sys.modules) - before:
-        if name.startswith("envs.booster.tasks"):
-            sys.modules.pop(name)
-
-
-@pytest.fixture(scope="module")
 def params():
     return gap.load_params()
 

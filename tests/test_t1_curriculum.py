@@ -4,14 +4,14 @@ their place, every T1 task's null policy (stand still) scores the task's failure
 kick starts keep their clearance in MuJoCo C, the MuJoCo C replays score through the same
 functions as the MJX trials, and one layer trains and resumes on a tiny budget.
 
-The T1 package is imported inside a module-scoped fixture that restores the task registry
-afterwards, so the Nao's registry tests (tests/test_task_null_policy.py counts every
-declared task) see the registry they expect. Default cases compile three MJX programs (the
-front getup's and the kick's null policy, one training step of the kick); the back getup's
-and the walk's null policy and the full curriculum's quick run are ``-m slow``.
+The T1 package is imported by the ``t1`` fixture (tests/conftest.py), which restores the
+task registry afterwards, so the Nao's registry tests (tests/test_task_null_policy.py
+counts every declared task) see the registry they expect. The default cases compile one
+MJX program (the front getup's null policy, 14 s on the 2 cores); the kick's, the back
+getup's and the walk's null policy, the kick trained and resumed, and the full
+curriculum's quick run are ``-m slow`` (62 s and 69 s for the kick's two alone).
 """
 import os
-import sys
 
 import jax
 import jax.numpy as jnp
@@ -30,24 +30,6 @@ SKILL_BLOCKS = {"t1_getup_front": "t1_getup_front", "t1_getup_back": "t1_getup_b
 def _spec():
     with open(T1_YAML) as f:
         return yaml.safe_load(f)
-
-
-@pytest.fixture(scope="module")
-def t1():
-    """The T1 tasks registered for this module; the registry as it was afterwards."""
-    saved = (dict(tasks._DECLS), list(tasks._BLOCK_PROVIDERS), dict(tasks._packages))
-    before = set(sys.modules)
-    import envs.booster.tasks  # noqa: F401  (registers the T1 tasks and block providers)
-
-    yield
-    tasks._DECLS.clear()
-    tasks._DECLS.update(saved[0])
-    tasks._BLOCK_PROVIDERS[:] = saved[1]
-    tasks._packages.clear()
-    tasks._packages.update(saved[2])
-    for name in set(sys.modules) - before:
-        if name.startswith("envs.booster.tasks"):
-            sys.modules.pop(name)
 
 
 def _curriculum(scenarios=2, **budget):
@@ -145,7 +127,7 @@ def _null_scores(layer_name, scenarios=2, **options):
     "T1_GetUp_Front",
     pytest.param("T1_GetUp_Back", marks=pytest.mark.slow),
     pytest.param("T1_Walk_ToTarget", marks=pytest.mark.slow),
-    "T1_Kick",
+    pytest.param("T1_Kick", marks=pytest.mark.slow),
 ])
 def test_the_null_policy_scores_the_failure_value(t1, layer_name):
     task, f, m = _null_scores(layer_name)
@@ -229,6 +211,7 @@ def test_the_scores_read_plain_arrays(t1):
 
 # --- training and resuming ---------------------------------------------------------------
 
+@pytest.mark.slow
 def test_a_layer_trains_and_resumes_on_a_tiny_budget(t1, tmp_path):
     """T1_Kick at 2 candidates x 2 scenarios: one generation, stopped, then resumed to two;
     the resumed run continues the checkpoint (its first generation is not redone) and writes
