@@ -228,6 +228,18 @@ class Registry:
         _check_bounds("theta", self.names, theta, self.lower, self.upper, what)
         return theta
 
+    def near_bounds(self, idx, values, margin: float = 0.05) -> list[str]:
+        """Names of the coordinates ``idx`` whose ``values`` lie within ``margin`` of their
+        range (as a fraction of upper - lower) of a bound. A learned value there is a
+        warning: the search wanted to go further than the box allows (or found a loophole
+        at its edge)."""
+        idx = np.asarray(idx, dtype=int)
+        v = np.asarray(values, dtype=np.float64)
+        lo, hi = self.lower[idx], self.upper[idx]
+        edge = margin * (hi - lo)
+        near = (v <= lo + edge) | (v >= hi - edge)
+        return [self.names[i] for i, n in zip(idx, near) if n]
+
     @staticmethod
     def extract(theta, idx):
         """Values at an index set (``theta[..., idx]``)."""

@@ -146,7 +146,8 @@ def _layer_result(curriculum, name, theta, opt, search, select, t0, state,
     store = theta.copy()
     store[H] = candidates[select]
     summary = dict(_summary(name, state, list(rows), opt), selected=select,
-                   layer_wall_time=time.perf_counter() - t0)
+                   layer_wall_time=time.perf_counter() - t0,
+                   near_bounds={k: reg.near_bounds(H, v) for k, v in candidates.items()})
     return LayerResult(name, store, rows, state, search, True, summary, candidates)
 
 

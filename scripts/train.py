@@ -110,6 +110,10 @@ def train(cfg: DictConfig):
         print(f"  {name:<26} best {r['best_fitness']:>10.4g}  (start mean "
               f"{r['initial_mean_fitness']:.4g})  {r['generations']} gens x {r['population']}"
               f"  {r['wall_time']:.1f} s + {r.get('compile_time', float('nan')):.1f} s compile")
+        near = r.get("near_bounds", {}).get(r.get("selected"), [])
+        if near:
+            print(f"  {'':<26} warning: {len(near)} of {r['dim']} stored values within 5 % "
+                  f"of a bound: {', '.join(near)}")
     for path in result.cards:
         print(f"card: {path}")
     return result

@@ -24,6 +24,18 @@ def test_layout_and_views():
     assert reg.mask("walk").sum() == 3
 
 
+def test_near_bounds_names_values_within_the_margin_of_an_end():
+    reg = make_registry()
+    idx = reg.indices(["walk", "kick[0:2]"])
+    # walk.step at 195 of [0, 200] is within 5 % (10) of the top; walk.height 105 of
+    # [100, 300] within 10 of the bottom; phase 0.5 and kick 0.0 are inside; kick -1.85 of
+    # [-2, 2] within 0.2 of the bottom
+    values = [195.0, 105.0, 0.5, 0.0, -1.85]
+    assert reg.near_bounds(idx, values) == ["walk.step", "walk.height", "kick.p1"]
+    assert reg.near_bounds(idx, values, margin=0.01) == []
+    assert reg.near_bounds(idx, [100.0, 200.0, 0.5, 2.0, -2.0]) == ["kick.p0", "kick.p1"]
+
+
 def test_embed_extract_and_units_roundtrip():
     reg = make_registry()
     idx = reg.indices(["walk.height", "kick[0:2]"])

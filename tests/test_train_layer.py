@@ -39,6 +39,8 @@ def test_one_layer_matches_the_runner(tmp_path):
     assert np.array_equal(r.theta[rest], theta[rest])
     assert np.array_equal(r.theta[H], r.candidates["mean"])
     assert r.summary["selected"] == "mean" and r.summary["generations"] == 6
+    assert r.summary["near_bounds"] == {
+        k: cur.registry.near_bounds(H, v) for k, v in r.candidates.items()}
     run = run_curriculum(cur, str(tmp_path), seed=3, checkpoint_every=4, layers=["Sub_A"],
                          progress=False, tensorboard=False)
     assert np.array_equal(run.theta, r.theta)
