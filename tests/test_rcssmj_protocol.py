@@ -450,6 +450,12 @@ def test_walk_params_from_a_file(tmp_path):
     f.write_text("utwalk_step_hieght\t40\n")
     with pytest.raises(ParamError, match="step_hieght"):
         walk_params("T1", str(f))
+    # a training run's file of the T1 curriculum (its walk block is t1_walk) reads as well
+    f.write_text("# layer T1_Walk_ToTarget\nt1_walk.step_height\t35\nt1_kick.kk4_w\t0.5\n")
+    with pytest.raises(ParamError, match="t1_kick.kk4_w"):
+        walk_params("T1", str(f))
+    f.write_text("# layer T1_Walk_ToTarget\nt1_walk.step_height\t35\n")
+    assert float(walk_params("T1", str(f))[0].step_height) == 35.0
 
 
 def test_skill_policy_reads_the_params_folder(tmp_path):

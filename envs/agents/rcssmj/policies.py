@@ -102,8 +102,10 @@ def _angles(robot: RobotSpec, perception) -> np.ndarray:
 def walk_params(model: str, path: str | None = None):
     """(WalkParams, source): the built-in set of ``envs/walk_params/<model>.txt``, with the
     names a file at ``path`` lists overriding it. A file uses that format (``utwalk_<name>``
-    lines; bare ``<name>`` works too; lines of the other sets, ``sprint_`` ``pos_`` ``app_``,
-    are ignored); an unknown name is a ``ParamError`` naming file:line."""
+    lines; bare ``<name>`` works too, and so does ``<model>_walk.<name>``, the walk block of a
+    robot curriculum's training files, e.g. ``params/T1_Walk_ToTarget.txt``; lines of the
+    other sets, ``sprint_`` ``pos_`` ``app_``, are ignored); an unknown name is a
+    ``ParamError`` naming file:line."""
     from envs.walk import SET_PREFIXES, WalkParams, param_file, walk_param_dict
     from oll.params import ParamError, read_param_lines
 
@@ -113,7 +115,7 @@ def walk_params(model: str, path: str | None = None):
     own = SET_PREFIXES["default"]
     others = tuple(p for k, p in SET_PREFIXES.items() if k != "default")
     for line in read_param_lines(path):
-        name = line.name.removeprefix(own)
+        name = line.name.removeprefix(own).removeprefix(f"{model.lower()}_walk.")
         if name in values:
             values[name] = line.value
         elif not name.startswith(others):
