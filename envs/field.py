@@ -17,7 +17,7 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 
-from envs.nao.colliders import robot_colliders, robot_prefix
+from envs.nao.colliders import SOLE_BOXES, robot_colliders, robot_prefix, sole_sphere_names
 from envs.nao.geometry import quat_mul, sole_corners, yaw_quat
 
 # --- dimensions (facts section 5) ---
@@ -128,8 +128,10 @@ def add_contact_pairs(contact, types, with_ball, o):
     for i, t in enumerate(types):
         pre = robot_prefix(i, n)
         for g in robot_colliders(t, o.floor_contacts):
-            ET.SubElement(contact, "pair", name=f"floor-{pre}{g}", geom1="floor", geom2=pre + g,
-                          condim="3", friction=floor_friction)
+            on_floor = sole_sphere_names(g) if o.sole_spheres and g in SOLE_BOXES else [g]
+            for name in on_floor:
+                ET.SubElement(contact, "pair", name=f"floor-{pre}{name}", geom1="floor",
+                              geom2=pre + name, condim="3", friction=floor_friction)
     if with_ball:
         ET.SubElement(contact, "pair", name="floor-ball", geom1="floor", geom2="ball", condim="6",
                       friction=_fmt((0.6, 0.6, 0.005, o.ball_rolling_friction,

@@ -16,6 +16,15 @@ COLLIDERS_FEET = ("l_foot", "r_foot")
 BALL_LEGS = ("l_thigh", "l_shank", "l_foot", "r_thigh", "r_shank", "r_foot")
 
 
+# The sole boxes; with BuildOptions.sole_spheres each touches the floor by 4 spheres.
+SOLE_BOXES = ("l_foot", "r_foot", "l_toe", "r_toe")
+
+
+def sole_sphere_names(box: str) -> tuple:
+    """Names of the four floor spheres of sole box geom ``box`` (``sole_spheres``)."""
+    return tuple(f"{box}_sole{i}" for i in range(4))
+
+
 def robot_colliders(body_type: int, which: str) -> tuple:
     """The collider geoms of contact set ``which`` (``full``, ``legs``, ``feet``,
     ``ball_legs``) of a robot of ``body_type`` (type 4 adds its toes)."""

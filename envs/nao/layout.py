@@ -12,6 +12,7 @@ import dataclasses
 import numpy as np
 
 from envs.nao import constants as C
+from envs.nao.colliders import sole_sphere_names
 
 
 def _names(m, adr_field):
@@ -36,6 +37,9 @@ class Layout:
     torso_body: np.ndarray  # (n_robots,)
     foot_geoms: np.ndarray  # (n_robots, 2) left, right foot geom (type 4: foot box)
     toe_geoms: np.ndarray  # (n_robots, 2) or -1
+    # (n_robots, 2, 10) every geom of a foot that can touch the floor (foot box, toe box and
+    # their sole spheres, BuildOptions.sole_spheres), padded with -1: the foot sensors' set
+    sole_geoms: np.ndarray
     floor_geom: int
     ball_qadr: int  # -1 without ball
     ball_dadr: int
@@ -45,6 +49,16 @@ class Layout:
     @property
     def has_ball(self) -> bool:
         return self.ball_qadr >= 0
+
+
+def _sole_geoms(gidx, side_prefix) -> list:
+    """The floor geoms of one foot (``side_prefix`` e.g. ``r1_l_``): foot and toe boxes and
+    their sole spheres where the model has them, padded to 10 with -1."""
+    ids = []
+    for box in ("foot", "toe"):
+        name = side_prefix + box
+        ids += [gidx[n] for n in (name,) + sole_sphere_names(name) if n in gidx]
+    return ids + [-1] * (10 - len(ids))
 
 
 def _layout_key(m):
@@ -89,6 +103,8 @@ def layout(m) -> Layout:
         foot_geoms=np.array([[gidx[p + "l_foot"], gidx[p + "r_foot"]] for p in prefixes]),
         toe_geoms=np.array([[gidx.get(p + "l_toe", -1), gidx.get(p + "r_toe", -1)]
                             for p in prefixes]),
+        sole_geoms=np.array([[_sole_geoms(gidx, p + side) for side in ("l_", "r_")]
+                             for p in prefixes]),
         floor_geom=gidx["floor"],
         ball_qadr=int(jnt_qposadr[jidx["ball_root"]]) if has_ball else -1,
         ball_dadr=int(jnt_dofadr[jidx["ball_root"]]) if has_ball else -1,

@@ -39,7 +39,7 @@ import numpy as np
 
 from envs import field
 from envs.nao import constants as C
-from envs.nao.colliders import robot_prefix
+from envs.nao.colliders import robot_prefix, sole_sphere_names
 from envs.nao.solver import EXACT_LINESEARCH_TAG
 
 # --------------------------------------------------------------------------------------
@@ -115,6 +115,12 @@ class BuildOptions:
     # which reads as touches; 0.5 lets it settle and leaves the drop bounce unchanged
     ball_floor_impedance: float = 0.5
     goal_colliders: bool = True  # goal posts and bar collide with the ball (capsules; not the robot)
+    # feet (and type 4's toes) touch the floor through four 5 mm spheres at the corners of
+    # their soles instead of the box: MJX's box-plane contact keeps only the corners within
+    # 1 mm of the deepest one, so on a walk it drops a corner that MuJoCo C holds (docs/
+    # nao.md, "Sole spheres"). The tasks' MJX worlds turn it on (envs.tasks.base); the
+    # boxes still touch the ball, and MuJoCo C replays keep the boxes, as SimSpark has them
+    sole_spheres: bool = False
 
 
 # --------------------------------------------------------------------------------------
@@ -148,9 +154,25 @@ def servo_joint_attrs(o: BuildOptions) -> dict:
                 "solimpfriction": _fmt((imp, imp, 0.001, 0.5, 2))}
 
 
+SOLE_SPHERE_RADIUS = 0.005  # m (BuildOptions.sole_spheres)
+
+
+def _sole_spheres(body, box_name, half, centre):
+    """Four massless spheres whose lowest points are the sole corners of a box geom of
+    ``half`` sizes at ``centre`` in ``body`` (invisible: group 3)."""
+    r = SOLE_SPHERE_RADIUS
+    hx, hy, hz = half
+    corners = ((1, 1), (1, -1), (-1, 1), (-1, -1))
+    for name, (sx, sy) in zip(sole_sphere_names(box_name), corners):
+        _geom(body, name, "sphere", (r,),
+              pos=(centre[0] + sx * hx, centre[1] + sy * hy, centre[2] - hz + r), group=3)
+
+
 def add_robot(worldbody, body_type: int, prefix: str = "", pos=(0.0, 0.0, 0.385),
-              rgba_torso: str | None = None, bumpers: bool = False, servo_attrs=None):
-    """Append one Nao of `body_type` (bodies, joints, geoms) under `worldbody`."""
+              rgba_torso: str | None = None, bumpers: bool = False, servo_attrs=None,
+              sole_spheres: bool = False):
+    """Append one Nao of `body_type` (bodies, joints, geoms) under `worldbody`; with
+    ``sole_spheres`` its sole boxes also carry their floor spheres."""
     global _SERVO_ATTRS
     _SERVO_ATTRS = servo_attrs or {}
     if body_type not in C.BODY_TYPES:
@@ -237,6 +259,9 @@ def add_robot(worldbody, body_type: int, prefix: str = "", pos=(0.0, 0.0, 0.385)
             _hinge_p(ft, jn(f"{side}lj6"), f"{side}lj6", _srv(0, 1, 0), _srv(0, -0.03, 0.035))
             _geom(ft, P + f"{side}_foot", "box", _half(_srv_size(0.08, 0.16, 0.02)),
                   rgba=_RGBA["foot"])
+            if sole_spheres:
+                _sole_spheres(ft, P + f"{side}_foot", _half(_srv_size(0.08, 0.16, 0.02)),
+                              (0.0, 0.0, 0.0))
             ET.SubElement(ft, "site", name=P + f"{side}_sole", pos=_fmt((0, 0, -0.01)),
                           size="0.005")
         else:
@@ -248,6 +273,8 @@ def add_robot(worldbody, body_type: int, prefix: str = "", pos=(0.0, 0.0, 0.385)
             _hinge_p(ft, jn(f"{side}lj6"), f"{side}lj6", _srv(0, 1, 0), _srv(0, -0.03, 0.035))
             _geom(ft, P + f"{side}_foot", "box", _half(_srv_size(0.08, flen, 0.02)), pos=fc,
                   rgba=_RGBA["foot"])
+            if sole_spheres:
+                _sole_spheres(ft, P + f"{side}_foot", _half(_srv_size(0.08, flen, 0.02)), fc)
             ET.SubElement(ft, "site", name=P + f"{side}_sole", pos=_fmt((0, 0, -0.01)),
                           size="0.005")
             # toe box 0.08 x toe x 0.01 at the front, its sole flush with the foot's sole
@@ -257,6 +284,9 @@ def add_robot(worldbody, body_type: int, prefix: str = "", pos=(0.0, 0.0, 0.385)
             _hinge_p(tb, jn(f"{side}lj7"), f"{side}lj7", _srv(1, 0, 0), _srv(0, -toe / 2, -0.005))
             _geom(tb, P + f"{side}_toe", "box", _half(_srv_size(0.08, toe, 0.01)),
                   rgba=_RGBA["foot"])
+            if sole_spheres:
+                _sole_spheres(tb, P + f"{side}_toe", _half(_srv_size(0.08, toe, 0.01)),
+                              (0.0, 0.0, 0.0))
     return torso
 
 
@@ -322,7 +352,7 @@ def build_mjcf(body_type=0, n_robots: int = 1, with_ball: bool = True,
         pre = robot_prefix(i, n_robots)
         add_robot(wb, t, pre, pos=(0.0, 1.0 * i, 0.385 + _leg_extra(t)),
                   rgba_torso=colours[i % len(colours)], bumpers=n_robots > 1 and o.robot_robot,
-                  servo_attrs=servo_joint_attrs(o))
+                  servo_attrs=servo_joint_attrs(o), sole_spheres=o.sole_spheres)
     if with_ball:
         field.add_ball(wb)
     contact = ET.SubElement(root, "contact")

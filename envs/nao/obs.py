@@ -92,7 +92,7 @@ def foot_contacts_mjx(m, d, L: Layout):
     pos = c.pos[sel]
     floor = (g1 == L.floor_geom) | (g2 == L.floor_geom)
     other = jnp.where(g1 == L.floor_geom, g2, g1)
-    feet = np.stack([L.foot_geoms, L.toe_geoms], -1)  # (R, 2, 2)
+    feet = L.sole_geoms  # (R, 2, 10), -1 padded (no geom id is -1)
     hit = (other[None, None, None, :] == feet[..., None]).any(2) & floor[None, None, :]
     w = hit * fn[None, None, :]  # (R, 2, k)
     force = w.sum(-1)
@@ -127,7 +127,7 @@ def foot_contacts_c(m: mujoco.MjModel, d: mujoco.MjData, L: Layout):
         other = g2 if g1 == L.floor_geom else g1
         for r in range(R):
             for s in range(2):
-                if other == L.foot_geoms[r, s] or other == L.toe_geoms[r, s]:
+                if other in L.sole_geoms[r, s]:
                     mujoco.mj_contactForce(m, d, i, f6)
                     force[r, s] += f6[0]
                     mom[r, s] += f6[0] * con.pos

@@ -19,12 +19,11 @@ from oll.tasks import register_card, register_defaults
 
 @register_defaults("envs.physics")
 def physics_defaults():
-    """The default physics options (envs.nao.model.BuildOptions) every task builds on."""
-    import dataclasses
+    """The default physics options (envs.nao.model.BuildOptions with the tasks' MJX changes,
+    envs.tasks.base.MJX_PHYSICS) every task builds on."""
+    from envs.tasks.base import physics_defaults as defaults
 
-    from envs.nao.model import BuildOptions
-
-    return dataclasses.asdict(BuildOptions())
+    return defaults()
 
 
 @register_card("envs.agent_card")

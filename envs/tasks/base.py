@@ -10,17 +10,28 @@ from __future__ import annotations
 import dataclasses
 
 
-def resolve_physics(physics) -> dict:
-    """The complete physics options: ``BuildOptions`` defaults with ``physics`` over them;
-    an unknown option is a ``ValueError`` naming the known ones."""
+# What the tasks' MJX worlds change in ``BuildOptions``' defaults (MuJoCo C replays keep
+# them): the feet touch the floor through sole spheres, since MJX's box-plane manifold drops
+# sole corners that C holds (docs/nao.md, "Sole spheres").
+MJX_PHYSICS = {"sole_spheres": True}
+
+
+def physics_defaults() -> dict:
+    """The complete default physics options of a task's MJX world."""
     from envs.nao.model import BuildOptions
 
+    return {**dataclasses.asdict(BuildOptions()), **MJX_PHYSICS}
+
+
+def resolve_physics(physics) -> dict:
+    """The complete physics options: the tasks' defaults (``physics_defaults``) with
+    ``physics`` over them; an unknown option is a ``ValueError`` naming the known ones."""
     physics = dict(physics or {})
-    known = {f.name for f in dataclasses.fields(BuildOptions)}
-    unknown = sorted(set(physics) - known)
+    defaults = physics_defaults()
+    unknown = sorted(set(physics) - set(defaults))
     if unknown:
-        raise ValueError(f"unknown physics option(s) {unknown}; known: {sorted(known)}")
-    return {**dataclasses.asdict(BuildOptions()), **physics}
+        raise ValueError(f"unknown physics option(s) {unknown}; known: {sorted(defaults)}")
+    return {**defaults, **physics}
 
 
 @dataclasses.dataclass(frozen=True)
