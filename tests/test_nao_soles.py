@@ -73,7 +73,7 @@ def test_the_tasks_mjx_worlds_use_sole_spheres_and_c_replays_do_not():
 def test_an_mjx_walk_follows_c_with_sole_spheres():
     """6 s of the walk engine at 0.3 m/s forward (type 0, default set, after 1 s standing),
     closed loop, MJX against MuJoCo C's box soles. Measured 2026-12-23 (2-core CPU): C
-    0.789 m, MJX with box soles 0.721 m (8.6 % short), MJX with spheres 0.790 m."""
+    0.789 m, MJX with box soles 0.721 m (8.6 % short), MJX with sole spheres 0.787 m."""
     import jax
     import jax.numpy as jnp
 

@@ -44,6 +44,13 @@ def test_bad_options_name_the_task_and_its_fields():
         tasks.resolved_config("getup_front_primitive", face_down=1)
     with pytest.raises(ValueError, match="unknown physics option.*'dt'"):
         tasks.resolved_config("getup_front_primitive", physics={"dt": 0.01})
+    # a physics option has its default's type: "false" (a string) would read as true
+    with pytest.raises(ValueError, match=r"sole_spheres='false' must be bool"):
+        tasks.resolved_config("getup_front_primitive", physics={"sole_spheres": "false"})
+    with pytest.raises(ValueError, match=r"iterations=2.5 must be int"):
+        tasks.resolved_config("kick_fast_primitive", physics={"iterations": 2.5})
+    assert tasks.resolved_config("kick_fast_primitive", physics={"timestep": 0.004, "iterations": 2,
+                                                                  "sole_spheres": False})
     with pytest.raises(tasks.TaskOptionError, match="'synthetic_sub'.*unknown task option.*"
                                                      r"'blok'.*known options: \['block'"):
         tasks.resolved_config("synthetic_sub", blok="a", target_seed=1)
@@ -85,3 +92,15 @@ def test_walk_blocks_get_real_bounds_and_kick_offsets_are_capped():
                   "kick_high_pos", "kick_low_pos"):
         b = reg.blocks[block]
         assert b.upper[b.names.index("x_offset")] == -0.13, block
+
+
+def test_command_line_options_parse_bools_numbers_and_strings():
+    from envs.tasks.build import parse_option
+
+    assert parse_option("sole_spheres=false") == ("sole_spheres", False)
+    assert parse_option("stratified=True") == ("stratified", True)
+    assert parse_option("iterations=2") == ("iterations", 2)
+    assert parse_option("timestep=0.004") == ("timestep", 0.004)
+    assert parse_option("course=heldout") == ("course", "heldout")
+    with pytest.raises(SystemExit, match="--physics wants key=value"):
+        parse_option("sole_spheres")

@@ -31,7 +31,26 @@ def resolve_physics(physics) -> dict:
     unknown = sorted(set(physics) - set(defaults))
     if unknown:
         raise ValueError(f"unknown physics option(s) {unknown}; known: {sorted(defaults)}")
+    for key, value in physics.items():
+        check_option_type(key, value, defaults[key])
     return {**defaults, **physics}
+
+
+def check_option_type(key, value, default):
+    """A physics option must have its default's type (a float option takes an int too; a
+    default of None takes anything): the string "false" for a bool option would read as
+    true. A ``ValueError`` naming the option otherwise."""
+    if default is None:
+        return
+    want = type(default)
+    ok = (isinstance(value, (list, tuple)) if want in (list, tuple)
+          else isinstance(value, bool) if want is bool
+          else isinstance(value, (int, float)) and not isinstance(value, bool) if want is float
+          else isinstance(value, want) and not isinstance(value, bool) if want is int
+          else isinstance(value, want))
+    if not ok:
+        raise ValueError(f"physics option {key}={value!r} must be {want.__name__} "
+                         f"(default {default!r})")
 
 
 @dataclasses.dataclass(frozen=True)

@@ -40,10 +40,13 @@ def build_layer(curriculum_path: str, layer_name: str, physics: str = "",
 
 
 def parse_option(kv: str, flag: str = "--physics"):
-    """``key=value`` with the value as int, float or string (``iterations=1``)."""
+    """``key=value`` with the value as bool (``true``/``false``), int, float or string
+    (``iterations=1``)."""
     if "=" not in kv:
         raise SystemExit(f"error: {flag} wants key=value pairs, got {kv!r}")
     k, v = kv.split("=", 1)
+    if v.strip().lower() in ("true", "false"):
+        return k.strip(), v.strip().lower() == "true"
     for cast in (int, float):
         try:
             return k.strip(), cast(v)

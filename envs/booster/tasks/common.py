@@ -35,6 +35,7 @@ from flax import struct
 from envs.booster import constants as BC
 from envs.booster import skills as CS
 from envs.booster.servo import MotorCommand, cycle_mjx, joints
+from envs.tasks.base import check_option_type
 
 ROBOT = "T1"
 CYCLE = 0.02  # s, one agent cycle
@@ -68,6 +69,8 @@ def resolve_physics(physics) -> dict:
         raise ValueError(f"unknown physics option(s) {unknown}; known: {known}")
     full = {k: v for k, v in dataclasses.asdict(BuildOptions()).items() if k in known}
     full.update(iterations=4, ls_iterations=8, fluid=False, sensors=False)  # the MJX values
+    for key, value in physics.items():
+        check_option_type(key, value, full[key])
     full.update(physics)
     return {k: (list(v) if isinstance(v, tuple) else v) for k, v in full.items()}
 
