@@ -61,6 +61,9 @@ def _parser(skill):
     p.add_argument("--task", default=None,
                    help="kicks: which task's measurement (default: the skill's own task, e.g. "
                         "kick_long_primitive; kick_high_primitive / kick_low_primitive)")
+    p.add_argument("--fall-fails", action="store_true",
+                   help="kicks: score a fall as a failed trial (the task option fall_fails; "
+                        "Appendix A has it for kick_fast only)")
     return p
 
 
@@ -80,7 +83,7 @@ def _quiet_imports():
 
 def evaluate(skill: str, body_type: int = 0, side: str = "left", param_files=(),
              push: bool = False, hold: float = 3.0, after=None, settle=None, task=None,
-             push_speed=None, start=None, walking_state: int = 0):
+             push_speed=None, start=None, walking_state: int = 0, fall_fails=None):
     """(metrics dict, trace, world) of one run; kicks: ``after`` / ``settle`` default to the
     task's window and settle time."""
     from .compiler import load_library
@@ -97,7 +100,7 @@ def evaluate(skill: str, body_type: int = 0, side: str = "left", param_files=(),
                               speed=push_speed, start=start, walking_state=walking_state)
     else:
         met, tr = S.run_kick(world, sk, settle=settle, seconds=after, task=task,
-                             skill_name=skill)
+                             skill_name=skill, fall_fails=fall_fails)
     out = dict(skill=skill, name=sk.name, body_type=body_type, n_params=sk.n_params,
                n_keyframes=sk.n_keyframes, duration=round(sk.duration(), 3))
     out.update(met)
@@ -156,7 +159,8 @@ def main(skill, argv=None) -> int:
     with contextlib.redirect_stdout(sys.stderr):
         out, tr, world = evaluate(skill, args.body_type, args.side, args.params, args.push,
                                   args.hold, args.after, args.settle, args.task,
-                                  args.push_speed, args.start, args.walking_state)
+                                  args.push_speed, args.start, args.walking_state,
+                                  fall_fails=True if args.fall_fails else None)
         if args.video:
             out["video"] = write_video(world, tr, args.video)
     out["expected_n_params"] = SKILL_PARAM_COUNTS[skill]

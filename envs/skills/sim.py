@@ -491,18 +491,6 @@ def run_getup(world: World, skill: CompiledSkill, theta=None, *, face_down: bool
 # ----------------------------------------------------------------------------------------
 
 
-def _kick_fitness(task_id: str):
-    """The declared kick task's fitness over ``measure.kick`` (``envs.tasks.kick``)."""
-    from envs.tasks import kick
-
-    table = getattr(kick, "FITNESS", None) or {
-        "kickoff_touch_primitive": kick.touch_fitness,
-        "kickoff_kick_primitive": kick.kickoff_fitness,
-        "kick_fast_primitive": kick.fast_fitness, "kick_long_primitive": kick.long_fitness,
-        "kick_high_primitive": kick.high_fitness, "kick_low_primitive": kick.low_fitness}
-    return table[task_id]
-
-
 def start_kick(world: World, skill: CompiledSkill, theta, cfg, push_clear: bool = True,
                stand_qpos=None) -> np.ndarray:
     """The kick task's start without noise (``envs.tasks.starts.behind_ball`` with zero
@@ -549,18 +537,22 @@ def kick_trial(world: World, skill: CompiledSkill, theta, cfg, qpos) -> Trace:
     return replay(world, skill, theta, n_cycles=n, start_time=cfg.settle, q0=q0)
 
 
-def kick_metrics(tr: Trace, task_id: str, ball0, n_cycles: Optional[int] = None) -> dict:
+def kick_metrics(tr: Trace, task_id: str, ball0, n_cycles: Optional[int] = None,
+                 cfg=None) -> dict:
     """The kick task's fitness and ``measure.kick`` metrics of a trace (its first
-    ``n_cycles`` cycles: the task's window), plus the replay-only final sideways offset."""
+    ``n_cycles`` cycles: the task's window), plus the replay-only final sideways offset.
+    ``cfg``: the task config scoring it (default: the task's defaults), through the task's
+    own ``envs.tasks.kick.trial_fitness``."""
     import jax.numpy as jnp
 
-    from envs.tasks import measure
+    from envs.tasks import kick, measure
 
     rec = record(tr, task_recorder(tr.world, with_ball=True))
     if n_cycles is not None:
         rec = {k: v[:n_cycles] for k, v in rec.items()}
     mm = measure.kick(rec, jnp.asarray(ball0, jnp.float32), tr.start_time)
-    out = {"fitness": _plain(_kick_fitness(task_id)(mm))}
+    cfg = cfg if cfg is not None else task_config(task_id, body_type=tr.world.body_type)
+    out = {"fitness": _plain(kick.trial_fitness(cfg, kick.FITNESS[task_id], mm))}
     out.update({k: _plain(v) for k, v in mm.items()})
     out["ball_sideways_final"] = _plain(rec["ball"][-1, 1] - float(ball0[1]))  # replay only
     return out
@@ -568,21 +560,24 @@ def kick_metrics(tr: Trace, task_id: str, ball0, n_cycles: Optional[int] = None)
 
 def run_kick(world: World, skill: CompiledSkill, theta=None, *, settle: Optional[float] = None,
              seconds: Optional[float] = None, task: Optional[str] = None,
-             skill_name: Optional[str] = None, push_clear: bool = True) -> tuple:
+             skill_name: Optional[str] = None, push_clear: bool = True,
+             fall_fails: Optional[bool] = None) -> tuple:
     """One trial of the skill's kick task in MuJoCo C: the task's start without noise,
     ``settle`` s of holding, the skill, measured over ``seconds`` s from the skill's start
     (both default to the task's). ``skill_name``: the library name (default from the
-    skill); ``push_clear=False``: the nominal start, even if it touches the ball."""
+    skill); ``push_clear=False``: the nominal start, even if it touches the ball;
+    ``fall_fails``: the task option (None: the task's default)."""
     name = skill_name or _library_name(skill)
     task_id = task_of_skill(name, task)
-    over = {k: v for k, v in (("settle", settle), ("seconds", seconds)) if v is not None}
+    over = {k: v for k, v in (("settle", settle), ("seconds", seconds),
+                              ("fall_fails", fall_fails)) if v is not None}
     cfg = task_config(task_id, body_type=world.body_type, **over)
     _world_matches(world, cfg)
     start_kick(world, skill, theta, cfg, push_clear=push_clear)
     tr = kick_trial(world, skill, theta, cfg, np.array(world.sim.d.qpos))
     met = dict(task=task_id, settle=cfg.settle, seconds=cfg.seconds,
                start="pushed clear" if push_clear else "nominal")
-    met.update(kick_metrics(tr, task_id, (cfg.ball[0], cfg.ball[1], 0.042)))
+    met.update(kick_metrics(tr, task_id, (cfg.ball[0], cfg.ball[1], 0.042), cfg=cfg))
     return met, tr
 
 

@@ -44,6 +44,10 @@ class KickConfig(RobotTaskConfig):
     beam_yaw_noise_deg: float = 10.0  # uniform +-
     joint_noise_deg: float = 1.0  # Gaussian sigma
     clearance: float = 0.015  # m: every start's gap to the ball (voided below 1 cm)
+    # a fall in the scored window fails the trial (fitness -1). Appendix A has that for
+    # Kick_Fast only (its formula includes it); the other kicks' formulas ignore falls, and a
+    # long kick learned under them lands the kicker on its back (docs/results.md)
+    fall_fails: bool = False
 
     def resolve(self):
         if self.clearance < measure.START_CLEARANCE:
@@ -58,13 +62,24 @@ class KickConfig(RobotTaskConfig):
         return {self.block: self.skill, self.pos_block: self.skill}
 
 
+FITNESS: dict = {}  # kick task name -> its Appendix A formula over measure.kick
+
+
 def declare_kick(name: str, fitness, **defaults):
     """Register kick task ``name``: ``fitness(measurements) -> f`` and its defaults."""
 
     def build(curriculum, layer, cfg):
         return build_kick(curriculum, layer, cfg, fitness, name)
 
+    FITNESS[name] = fitness
     tasks.declare(name, KickConfig(**defaults), build, failure=FAILURE)
+
+
+def trial_fitness(cfg: KickConfig, fitness, m):
+    """One trial's fitness: the task's formula over the measurements ``m``, failed by a fall
+    when ``cfg.fall_fails``. Shared by the MJX task and the MuJoCo C replay."""
+    f = fitness(m)
+    return jnp.where(m["fell"], FAILURE, f) if cfg.fall_fails else f
 
 
 def settled_stand(m, body_type: int, seconds: float = 1.0) -> np.ndarray:
@@ -122,7 +137,8 @@ def build_kick(curriculum, layer, cfg: KickConfig, fitness, name: str):
 
     def score(rec, theta):
         mm = measure.kick(rec, ball0, cfg.settle)
-        return fitness(mm), {k: jnp.asarray(v, jnp.float32) for k, v in mm.items()}
+        return trial_fitness(cfg, fitness, mm), {k: jnp.asarray(v, jnp.float32)
+                                                  for k, v in mm.items()}
 
     rec = common.Recorder(gap, bq)
     ev = common.make_evaluator(mx, n_cycles, start, score, rec, layer.budget.scenarios)
