@@ -17,7 +17,7 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 
-from envs.nao.colliders import SOLE_BOXES, robot_colliders, robot_prefix, sole_sphere_names
+from envs.nao.colliders import SOLE_BOXES, robot_colliders, robot_prefix
 from envs.nao.geometry import quat_mul, sole_corners, yaw_quat
 
 # --- dimensions (facts section 5) ---
@@ -121,17 +121,24 @@ def add_ball(worldbody, pos=(0.0, 0.0, BALL_RADIUS)):
                   rgba="1 0.5 0.1 1", contype="0", conaffinity="0", mass="0", group="0")
 
 
-def add_contact_pairs(contact, types, with_ball, o):
-    """The explicit contact pairs of a world (see the module docstring)."""
+def add_contact_pairs(contact, types, with_ball, o, sole_spheres=None):
+    """The explicit contact pairs of a world (see the module docstring). ``sole_spheres``
+    ({box geom: [sphere geoms]}, ``envs.nao.colliders.sole_sphere_names``): with
+    ``o.sole_spheres`` those boxes touch the floor by their spheres instead."""
+    sole_spheres = sole_spheres or {}
     n = len(types)
     floor_friction = _fmt((o.floor_friction, o.floor_friction, 0.005, 0.0001, 0.0001))
     for i, t in enumerate(types):
         pre = robot_prefix(i, n)
         for g in robot_colliders(t, o.floor_contacts):
-            on_floor = sole_sphere_names(g) if o.sole_spheres and g in SOLE_BOXES else [g]
+            on_floor = [pre + g]
+            if o.sole_spheres and g in SOLE_BOXES:
+                if pre + g not in sole_spheres:
+                    raise ValueError(f"sole_spheres: geom {pre + g!r} has no sole spheres")
+                on_floor = sole_spheres[pre + g]
             for name in on_floor:
-                ET.SubElement(contact, "pair", name=f"floor-{pre}{name}", geom1="floor",
-                              geom2=pre + name, condim="3", friction=floor_friction)
+                ET.SubElement(contact, "pair", name=f"floor-{name}", geom1="floor",
+                              geom2=name, condim="3", friction=floor_friction)
     if with_ball:
         ET.SubElement(contact, "pair", name="floor-ball", geom1="floor", geom2="ball", condim="6",
                       friction=_fmt((0.6, 0.6, 0.005, o.ball_rolling_friction,

@@ -1,12 +1,11 @@
 """The Nao's sole spheres (``BuildOptions.sole_spheres``): what the model holds, what the foot
-sensors read, that the tasks' MJX worlds use them and MuJoCo C replays do not, and (slow)
-that a walk in MJX follows MuJoCo C with them where it falls behind with box soles."""
+sensors read, how a task asks for them, and (slow) that a walk in MJX follows MuJoCo C with
+them where it falls behind with box soles."""
 import mujoco
 import numpy as np
 import pytest
 
 from envs.nao import obs
-from envs.nao.colliders import sole_sphere_names
 from envs.nao.layout import layout
 from envs.nao.model import SOLE_SPHERE_RADIUS, BuildOptions, build_model
 
@@ -16,24 +15,29 @@ def _pair_names(m):
 
 
 @pytest.mark.parametrize("body_type", [0, 4])
-def test_each_sole_box_touches_the_floor_by_four_corner_spheres(body_type):
+def test_each_sole_box_touches_the_floor_by_spheres_at_its_corners(body_type):
     m = build_model(body_type, sole_spheres=True)
-    boxes = ["l_foot", "r_foot"] + (["l_toe", "r_toe"] if body_type == 4 else [])
+    boxes = {"l_foot": 8, "r_foot": 8, **({"l_toe": 4, "r_toe": 4} if body_type == 4 else {})}
     pairs = _pair_names(m)
-    d = mujoco.MjData(m)
-    mujoco.mj_forward(m, d)
-    for box in boxes:
+    r = SOLE_SPHERE_RADIUS
+    for box, n in boxes.items():
+        spheres = [f"{box}_sole{i}" for i in range(n)]
         assert f"floor-{box}" not in pairs and f"ball-{box}" in pairs
-        assert {f"floor-{s}" for s in sole_sphere_names(box)} <= pairs
+        assert {f"floor-{s}" for s in spheres} <= pairs and f"floor-{box}_sole{n}" not in pairs
         g = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, box)
-        half, R, c = m.geom_size[g], d.geom_xmat[g].reshape(3, 3), d.geom_xpos[g]
-        corners = [c + R @ (sx * half[0], sy * half[1], -half[2])
-                   for sx, sy in ((1, 1), (1, -1), (-1, 1), (-1, -1))]
-        for s, corner in zip(sole_sphere_names(box), corners):
+        half, pos = m.geom_size[g], m.geom_pos[g]
+        local = []
+        for s in spheres:
             i = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, s)
-            assert m.geom_size[i, 0] == SOLE_SPHERE_RADIUS and m.geom_bodyid[i] == m.geom_bodyid[g]
-            lowest = d.geom_xpos[i] - R @ (0, 0, SOLE_SPHERE_RADIUS)
-            np.testing.assert_allclose(lowest, corner, atol=1e-9)
+            assert m.geom_size[i, 0] == r and m.geom_bodyid[i] == m.geom_bodyid[g]
+            local.append(m.geom_pos[i] - pos)
+        local = np.array(local)
+        # at the box's corners: centres on its vertical edges, flush with its sole and top
+        np.testing.assert_allclose(np.abs(local[:, :2]), np.broadcast_to(half[:2], (n, 2)),
+                                   atol=1e-9)
+        np.testing.assert_allclose(local[:, 2].min() - r, -half[2], atol=1e-9)
+        np.testing.assert_allclose(local[:, 2].max() + r, half[2], atol=1e-9)
+        assert len({tuple(np.round(p, 9)) for p in local}) == n  # no two in one place
     assert m.nbody == build_model(body_type).nbody  # massless geoms, no new bodies
     np.testing.assert_allclose(m.body_mass, build_model(body_type).body_mass)
 
@@ -45,7 +49,7 @@ def test_foot_sensors_read_the_spheres_as_the_box():
     for spheres in (False, True):
         m = build_model(0, with_ball=False, sole_spheres=spheres)
         L = layout(m)
-        assert (L.sole_geoms[0, :, :5] >= 0).all() == spheres
+        assert (L.sole_geoms[0, :, :9] >= 0).all() == spheres
         d = mujoco.MjData(m)
         for _ in range(200):
             mujoco.mj_step(m, d)
@@ -56,16 +60,17 @@ def test_foot_sensors_read_the_spheres_as_the_box():
     np.testing.assert_allclose(reads[1][1], reads[0][1], atol=1e-3)
 
 
-def test_the_tasks_mjx_worlds_use_sole_spheres_and_c_replays_do_not():
+def test_sole_spheres_are_a_task_physics_option_off_by_default():
     from envs.skills import sim
     from envs.tasks import base, common
 
     assert BuildOptions().sole_spheres is False
-    assert base.physics_defaults()["sole_spheres"] is True
+    assert base.physics_defaults()["sole_spheres"] is False
     m, _ = common.world(0, 1, False, None)
-    assert "floor-l_foot_sole0" in _pair_names(m)
-    m_box, _ = common.world(0, 1, False, {"sole_spheres": False})
-    assert "floor-l_foot" in _pair_names(m_box)
+    assert "floor-l_foot" in _pair_names(m)
+    m_spheres, _ = common.world(0, 1, False, {"sole_spheres": True})
+    assert "floor-l_foot_sole0" in _pair_names(m_spheres)
+    assert "floor-l_foot" not in _pair_names(m_spheres)
     assert "floor-l_foot" in _pair_names(sim.make_world(0).m)  # what the C replays build
 
 

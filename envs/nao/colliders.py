@@ -16,13 +16,19 @@ COLLIDERS_FEET = ("l_foot", "r_foot")
 BALL_LEGS = ("l_thigh", "l_shank", "l_foot", "r_thigh", "r_shank", "r_foot")
 
 
-# The sole boxes; with BuildOptions.sole_spheres each touches the floor by 4 spheres.
+# The sole boxes; with BuildOptions.sole_spheres each touches the floor by its spheres.
 SOLE_BOXES = ("l_foot", "r_foot", "l_toe", "r_toe")
 
 
-def sole_sphere_names(box: str) -> tuple:
-    """Names of the four floor spheres of sole box geom ``box`` (``sole_spheres``)."""
-    return tuple(f"{box}_sole{i}" for i in range(4))
+def sole_sphere_names(tree) -> dict:
+    """{sole box geom name: [its sphere geom names]} of the ``<box>_sole<i>`` geoms found in
+    an MJCF element ``tree`` (envs.nao.model adds them with ``sole_spheres``)."""
+    out: dict = {}
+    for g in tree.iter("geom"):
+        box, sep, i = g.get("name", "").rpartition("_sole")
+        if sep and i.isdigit():
+            out.setdefault(box, []).append(g.get("name"))
+    return out
 
 
 def robot_colliders(body_type: int, which: str) -> tuple:

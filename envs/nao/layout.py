@@ -12,7 +12,6 @@ import dataclasses
 import numpy as np
 
 from envs.nao import constants as C
-from envs.nao.colliders import sole_sphere_names
 
 
 def _names(m, adr_field):
@@ -37,8 +36,9 @@ class Layout:
     torso_body: np.ndarray  # (n_robots,)
     foot_geoms: np.ndarray  # (n_robots, 2) left, right foot geom (type 4: foot box)
     toe_geoms: np.ndarray  # (n_robots, 2) or -1
-    # (n_robots, 2, 10) every geom of a foot that can touch the floor (foot box, toe box and
-    # their sole spheres, BuildOptions.sole_spheres), padded with -1: the foot sensors' set
+    # (n_robots, 2, SOLE_GEOMS) every geom of a foot that can touch the floor (foot box, toe
+    # box and their sole spheres, BuildOptions.sole_spheres), padded with -1: the foot
+    # sensors' set
     sole_geoms: np.ndarray
     floor_geom: int
     ball_qadr: int  # -1 without ball
@@ -51,14 +51,18 @@ class Layout:
         return self.ball_qadr >= 0
 
 
+SOLE_GEOMS = 14  # per foot: foot box + 8 spheres, toe box + 4 spheres (type 4)
+
+
 def _sole_geoms(gidx, side_prefix) -> list:
     """The floor geoms of one foot (``side_prefix`` e.g. ``r1_l_``): foot and toe boxes and
-    their sole spheres where the model has them, padded to 10 with -1."""
+    their sole spheres where the model has them, padded to ``SOLE_GEOMS`` with -1."""
     ids = []
     for box in ("foot", "toe"):
         name = side_prefix + box
-        ids += [gidx[n] for n in (name,) + sole_sphere_names(name) if n in gidx]
-    return ids + [-1] * (10 - len(ids))
+        ids += [gidx[name]] if name in gidx else []
+        ids += [i for n, i in gidx.items() if n.rpartition("_sole")[0] == name]
+    return ids + [-1] * (SOLE_GEOMS - len(ids))
 
 
 def _layout_key(m):

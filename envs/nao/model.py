@@ -115,11 +115,11 @@ class BuildOptions:
     # which reads as touches; 0.5 lets it settle and leaves the drop bounce unchanged
     ball_floor_impedance: float = 0.5
     goal_colliders: bool = True  # goal posts and bar collide with the ball (capsules; not the robot)
-    # feet (and type 4's toes) touch the floor through four 5 mm spheres at the corners of
-    # their soles instead of the box: MJX's box-plane contact keeps only the corners within
-    # 1 mm of the deepest one, so on a walk it drops a corner that MuJoCo C holds (docs/
-    # nao.md, "Sole spheres"). The tasks' MJX worlds turn it on (envs.tasks.base); the
-    # boxes still touch the ball, and MuJoCo C replays keep the boxes, as SimSpark has them
+    # feet (and type 4's toes) touch the floor through 5 mm spheres at the corners of their
+    # boxes instead of the box, for MJX: its box-plane contact keeps only the corners within
+    # 1 mm of the deepest one, so on a walk it drops a corner that MuJoCo C holds. Off by
+    # default: it brings an MJX walk to C's but the back getup away from it (docs/nao.md,
+    # "Sole spheres"). The boxes always touch the ball
     sole_spheres: bool = False
 
 
@@ -158,14 +158,19 @@ SOLE_SPHERE_RADIUS = 0.005  # m (BuildOptions.sole_spheres)
 
 
 def _sole_spheres(body, box_name, half, centre):
-    """Four massless spheres whose lowest points are the sole corners of a box geom of
-    ``half`` sizes at ``centre`` in ``body`` (invisible: group 3)."""
+    """Massless spheres of radius ``SOLE_SPHERE_RADIUS`` at the corners of a box geom of
+    ``half`` sizes at ``centre`` in ``body``: at its bottom corners (lowest points = the sole's
+    corners, so a level sole stands on exactly C's four support points) and at its top
+    corners (flush with the top face), so a foot on its heel, toe or side still rests on its
+    corners. Eight spheres, or four for a box no thicker than two radii (type 4's toes);
+    invisible (group 3). Names: ``<box>_sole<i>``."""
     r = SOLE_SPHERE_RADIUS
     hx, hy, hz = half
-    corners = ((1, 1), (1, -1), (-1, 1), (-1, -1))
-    for name, (sx, sy) in zip(sole_sphere_names(box_name), corners):
-        _geom(body, name, "sphere", (r,),
-              pos=(centre[0] + sx * hx, centre[1] + sy * hy, centre[2] - hz + r), group=3)
+    corners = [(x, y, z) for z in sorted({-(hz - r), hz - r}) for x in (-hx, hx)
+               for y in (-hy, hy)]
+    for i, (x, y, z) in enumerate(corners):
+        _geom(body, f"{box_name}_sole{i}", "sphere", (r,),
+              pos=(centre[0] + x, centre[1] + y, centre[2] + z), group=3)
 
 
 def add_robot(worldbody, body_type: int, prefix: str = "", pos=(0.0, 0.0, 0.385),
@@ -356,7 +361,7 @@ def build_mjcf(body_type=0, n_robots: int = 1, with_ball: bool = True,
     if with_ball:
         field.add_ball(wb)
     contact = ET.SubElement(root, "contact")
-    field.add_contact_pairs(contact, types, with_ball, o)
+    field.add_contact_pairs(contact, types, with_ball, o, sole_sphere_names(wb))
     act = ET.SubElement(root, "actuator")
     for i, t in enumerate(types):
         pre = robot_prefix(i, n_robots)

@@ -92,7 +92,7 @@ def foot_contacts_mjx(m, d, L: Layout):
     pos = c.pos[sel]
     floor = (g1 == L.floor_geom) | (g2 == L.floor_geom)
     other = jnp.where(g1 == L.floor_geom, g2, g1)
-    feet = L.sole_geoms  # (R, 2, 10), -1 padded (no geom id is -1)
+    feet = L.sole_geoms  # (R, 2, SOLE_GEOMS), -1 padded (no geom id is -1)
     hit = (other[None, None, None, :] == feet[..., None]).any(2) & floor[None, None, :]
     w = hit * fn[None, None, :]  # (R, 2, k)
     force = w.sum(-1)

@@ -19,8 +19,7 @@ from oll.tasks import register_card, register_defaults
 
 @register_defaults("envs.physics")
 def physics_defaults():
-    """The default physics options (envs.nao.model.BuildOptions with the tasks' MJX changes,
-    envs.tasks.base.MJX_PHYSICS) every task builds on."""
+    """The default physics options (envs.nao.model.BuildOptions) every task builds on."""
     from envs.tasks.base import physics_defaults as defaults
 
     return defaults()

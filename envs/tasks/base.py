@@ -10,17 +10,11 @@ from __future__ import annotations
 import dataclasses
 
 
-# What the tasks' MJX worlds change in ``BuildOptions``' defaults (MuJoCo C replays keep
-# them): the feet touch the floor through sole spheres, since MJX's box-plane manifold drops
-# sole corners that C holds (docs/nao.md, "Sole spheres").
-MJX_PHYSICS = {"sole_spheres": True}
-
-
 def physics_defaults() -> dict:
-    """The complete default physics options of a task's MJX world."""
+    """The complete default physics options of a task's MJX world (``BuildOptions``')."""
     from envs.nao.model import BuildOptions
 
-    return {**dataclasses.asdict(BuildOptions()), **MJX_PHYSICS}
+    return dataclasses.asdict(BuildOptions())
 
 
 def resolve_physics(physics) -> dict:

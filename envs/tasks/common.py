@@ -33,8 +33,7 @@ BEAM_YAW_NOISE = math.radians(10.0)
 def world(body_type: int = 0, n_robots: int = 1, with_ball: bool = True, physics=None):
     """(MjModel, mjx.Model) of the task world, built once per process and kind.
 
-    ``physics``: overrides of the tasks' physics defaults (``envs.tasks.base.physics_defaults``:
-    ``BuildOptions`` with ``MJX_PHYSICS``; e.g. ``{"iterations": 1}``, the
+    ``physics``: overrides of ``envs.nao.model.BuildOptions`` (e.g. ``{"iterations": 1}``, the
     speed/accuracy choices of docs/benchmarks.md), given to a task as
     ``task_options.physics``; an unknown option raises ``ValueError`` naming the known ones.
     A resolved (complete) option dict builds the same model as its overrides alone.
