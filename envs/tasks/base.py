@@ -37,11 +37,9 @@ def check_option_type(key, value, default):
     if default is None:
         return
     want = type(default)
-    ok = (isinstance(value, (list, tuple)) if want in (list, tuple)
-          else isinstance(value, bool) if want is bool
-          else isinstance(value, (int, float)) and not isinstance(value, bool) if want is float
-          else isinstance(value, want) and not isinstance(value, bool) if want is int
-          else isinstance(value, want))
+    accepted = {bool: (bool,), int: (int,), float: (int, float), list: (list, tuple),
+                tuple: (list, tuple)}.get(want, (want,))
+    ok = isinstance(value, accepted) and (want is bool or not isinstance(value, bool))
     if not ok:
         raise ValueError(f"physics option {key}={value!r} must be {want.__name__} "
                          f"(default {default!r})")
