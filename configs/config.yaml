@@ -18,6 +18,8 @@ checkpoint_every: 10     # generations per jitted epoch and per checkpoint
 select: mean             # a finished layer stores the search mean (or: best candidate seen)
 concurrent_layers: false # learn the independent layers of a stage together, one program (oll/stage.py)
 resume: true             # continue from the run directory's last checkpoint
+time_limit_s: null       # stop between epochs (each checkpointed) before this many seconds
+                         # have passed; SIGTERM stops the same way (oll/deadline.py)
 init_params: []          # parameter files applied in order onto the defaults before training
 progress: true
 tensorboard: true
@@ -44,7 +46,7 @@ hydra:
     config:
       override_dirname:
         exclude_keys: [progress, tensorboard, checkpoint_every, resume, run_dir, agent_card,
-                       concurrent_layers]
+                       concurrent_layers, time_limit_s]
   run:
     dir: runs/${oc.select:curriculum.name,unnamed}/${hydra.job.override_dirname}
   sweep:

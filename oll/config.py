@@ -197,6 +197,8 @@ VALUE_CHECKS = {
     "task_packages": (lambda v: _names(v) and len(v) > 0 and all(v),
                       "a non-empty list of module names (packages that register tasks)"),
     "agent_card": (lambda v: v in ("none", "quick", "full"), "'none', 'quick' or 'full'"),
+    "time_limit_s": (lambda v: v is None or (_real(v) and v > 0),
+                     "null (no limit) or a number of seconds > 0"),
 }
 
 

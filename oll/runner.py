@@ -32,6 +32,7 @@ import numpy as np
 from oll import tasks as task_registry
 from oll.checkpoint import Checkpointer, CheckpointError
 from oll.curriculum import Curriculum, CurriculumError
+from oll.deadline import Deadline, expired
 from oll.logging import MetricsLogger, plot_learning_curve
 from oll.optimize import LayerOptimizer, OptimizerError, OptState, Problem
 from oll.rundir import RunFolder
@@ -45,6 +46,7 @@ class RunResult:
     history: dict  # layer -> per-generation rows
     run_dir: str
     cards: list = dataclasses.field(default_factory=list)  # files of oll.tasks.write_cards
+    stopped: str | None = None  # why a deadline ended the call early ("time limit", "SIGTERM")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -97,7 +99,8 @@ def train_layer(curriculum: Curriculum, name: str, theta: np.ndarray, seed: int 
                 max_generations: int | None = None, select: str = "mean",
                 evaluate: Callable | None = None,
                 checkpoint: Callable[[LayerResult], None] | None = None,
-                progress_fn: Callable[[str, list], None] | None = None) -> LayerResult:
+                progress_fn: Callable[[str, list], None] | None = None,
+                deadline: Deadline | None = None) -> LayerResult:
     """Learn layer ``name`` on top of the store ``theta``; the ``LayerResult`` at the end.
 
     ``state`` (with ``rows``, the generations already run) resumes a search: it must be a
@@ -106,7 +109,9 @@ def train_layer(curriculum: Curriculum, name: str, theta: np.ndarray, seed: int 
     ``max_generations`` ends the call after the first epoch that reaches it (the layer not
     finished). ``select`` is what the finished layer stores: ``"mean"`` (the search's final
     mean) or ``"best"`` (the best candidate seen). A search whose distribution goes
-    non-finite raises ``OptimizerError`` before ``checkpoint`` sees it.
+    non-finite raises ``OptimizerError`` before ``checkpoint`` sees it. ``deadline``
+    (``oll.deadline.Deadline``) ends the call between epochs, after the epoch's
+    ``checkpoint``, once its time limit or a SIGTERM says so (the layer not finished).
     """
     if select not in ("mean", "best"):
         raise ValueError(f"select must be 'mean' or 'best', got {select!r}")
@@ -123,8 +128,12 @@ def train_layer(curriculum: Curriculum, name: str, theta: np.ndarray, seed: int 
     start = result.generation
     while not result.finished and (max_generations is None
                                    or result.generation - start < max_generations):
+        if expired(deadline):
+            break
         n = min(int(checkpoint_every), budget - result.generation)
         state, new = opt.run(result.state, result.generation + n, every=n)
+        if deadline is not None:  # its generations' time, compile excluded
+            deadline.epoch_done(sum(r["wall_time"] for r in new))
         check_search_finite(name, state, opt)
         if progress_fn is not None:
             progress_fn(name, new)
@@ -159,7 +168,8 @@ def run_curriculum(curriculum: Curriculum, run_dir: str, seed: int = 0,
                    on_layer_done: Callable[[str, dict], None] | None = None,
                    stop_after_generations: int | None = None,
                    select: str = "mean", files: dict | None = None,
-                   agent_card: str = "none", concurrent: bool = False) -> RunResult:
+                   agent_card: str = "none", concurrent: bool = False,
+                   deadline: Deadline | None = None) -> RunResult:
     """Train the curriculum's layers (all, or ``layers`` and nothing else) in order.
 
     ``optimizer`` gives defaults for every layer's optimiser config (a layer's own
@@ -175,6 +185,9 @@ def run_curriculum(curriculum: Curriculum, run_dir: str, seed: int = 0,
     none for a curriculum without a robot) are written into the run folder.
     ``concurrent``: learn the independent layers of each stage together in one program
     (``oll.stage``; the same results, bit for bit on CPU); off, one layer after another.
+    ``deadline`` (``oll.deadline.Deadline``: a time limit, SIGTERM) ends the call between
+    epochs, each checkpointed, so the same call again resumes without losing a generation;
+    ``RunResult.stopped`` then says why.
 
     The run folder is locked for the call (a second process on it fails at once) and nothing
     in it is written before the run's identity has been checked against what it holds.
@@ -207,8 +220,8 @@ def run_curriculum(curriculum: Curriculum, run_dir: str, seed: int = 0,
                 from oll.stage import run_stages as loop
             try:
                 end = loop(curriculum, run_dir, ckpt, order, start, seed,
-                                  checkpoint_every, optimizer, select, on_layer_done,
-                                  stop_after_generations, log.log)
+                           checkpoint_every, optimizer, select, on_layer_done,
+                           stop_after_generations, log.log, deadline=deadline)
             finally:
                 log.close()
             if len(end.completed) == len(order):
@@ -219,8 +232,10 @@ def run_curriculum(curriculum: Curriculum, run_dir: str, seed: int = 0,
             cards = task_registry.write_cards(curriculum, run_dir, agent_card,
                                               overwrite=end.ran > 0) \
                 if set(end.completed) == set(curriculum.order) else []
+            stopped = deadline.reason if deadline is not None \
+                and len(end.completed) < len(order) else None
             return RunResult(end.theta, list(end.completed), dict(end.results),
-                             dict(end.history), run_dir, cards)
+                             dict(end.history), run_dir, cards, stopped)
         finally:
             ckpt.close()
 
@@ -261,14 +276,15 @@ def _restore(ckpt, run_dir, theta, resume) -> _Progress:
 
 
 def _run_layers(curriculum, run_dir, ckpt, order, run: _Progress, seed, checkpoint_every,
-                optimizer, select, on_layer_done, stop_after, progress_fn) -> _Progress:
+                optimizer, select, on_layer_done, stop_after, progress_fn,
+                deadline: Deadline | None = None) -> _Progress:
     """``train_layer`` for each layer of ``order`` not yet completed, until the schedule
     ends or ``stop_after`` generations ran; the run's progress at the end."""
     for name in order:
         if name in run.completed:
             continue
         left = None if stop_after is None else stop_after - run.ran
-        if left is not None and left <= 0:
+        if (left is not None and left <= 0) or expired(deadline):
             break
         if run.stage is not None:
             raise CheckpointError(
@@ -283,7 +299,7 @@ def _run_layers(curriculum, run_dir, ckpt, order, run: _Progress, seed, checkpoi
         r = train_layer(cur, name, run.theta, seed, optimizer=optimizer, state=state,
                         rows=run.history.get(name, ()), checkpoint_every=checkpoint_every,
                         max_generations=left, select=select, checkpoint=save,
-                        progress_fn=progress_fn)
+                        progress_fn=progress_fn, deadline=deadline)
         run = dataclasses.replace(
             _advance(run, r), pending=None,
             ran=run.ran + r.generation - (0 if state is None else int(state.generation)))

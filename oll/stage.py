@@ -49,6 +49,7 @@ import numpy as np
 from oll import tasks as task_registry
 from oll.checkpoint import CheckpointError
 from oll.curriculum import Curriculum
+from oll.deadline import expired
 from oll.optimize import OptState, run_steps
 
 
@@ -114,7 +115,7 @@ def train_stage(curriculum: Curriculum, names: Sequence[str], theta: np.ndarray,
                 select: str = "mean", evaluate: Mapping[str, Callable] | None = None,
                 checkpoint: Callable[[list], None] | None = None,
                 progress_fn: Callable[[str, list], None] | None = None,
-                compile_log: list | None = None) -> list:
+                compile_log: list | None = None, deadline=None) -> list:
     """Learn the mutually independent layers ``names`` together on top of the store
     ``theta``; their ``oll.runner.LayerResult`` s at the end, in the order of ``names``.
 
@@ -126,6 +127,8 @@ def train_stage(curriculum: Curriculum, names: Sequence[str], theta: np.ndarray,
     ``checkpoint`` gets the list of every layer's snapshot after each epoch. Each finished
     ``LayerResult.theta`` is ``theta`` with that layer's values written in (the caller
     merges them). ``compile_log``, if given, receives ``(layers, seconds)`` per program.
+    ``deadline`` (``oll.deadline.Deadline``) ends the call between epochs, as in
+    ``train_layer``.
     """
     from oll.runner import _layer_result, check_search_finite, layer_search, search_digest
 
@@ -154,7 +157,7 @@ def train_stage(curriculum: Curriculum, names: Sequence[str], theta: np.ndarray,
     programs, ran = {}, 0
     while max_generations is None or ran < max_generations:
         active = [n for n in names if not results[n].finished]
-        if not active:
+        if not active or expired(deadline):
             break
         n_gen = min([int(checkpoint_every)] + [curriculum.layers[a].budget.generations
                                                - results[a].generation for a in active])
@@ -174,6 +177,8 @@ def train_stage(curriculum: Curriculum, names: Sequence[str], theta: np.ndarray,
         new, metrics = run_steps(step, now, n_gen)
         metrics = jax.device_get(metrics)
         wall = time.perf_counter() - t1
+        if deadline is not None:
+            deadline.epoch_done(wall)
         for a, st, m in zip(active, new, metrics):
             check_search_finite(a, st, opts[a])
         for a, st, m in zip(active, new, metrics):
@@ -188,7 +193,7 @@ def train_stage(curriculum: Curriculum, names: Sequence[str], theta: np.ndarray,
 
 
 def run_stages(curriculum, run_dir, ckpt, order, run, seed, checkpoint_every, optimizer,
-               select, on_layer_done, stop_after, progress_fn):
+               select, on_layer_done, stop_after, progress_fn, deadline=None):
     """``oll.runner._run_layers`` with each stage's independent layers learned together
     (``train_stage``); groups of one layer go through ``_run_layers`` itself."""
     from oll.runner import _run_layers
@@ -198,23 +203,24 @@ def run_stages(curriculum, run_dir, ckpt, order, run, seed, checkpoint_every, op
         if not todo:
             continue
         left = None if stop_after is None else stop_after - run.ran
-        if left is not None and left <= 0:
+        if (left is not None and left <= 0) or expired(deadline):
             break
         if run.stage is None and len(todo) == 1:
             run = _run_layers(curriculum, run_dir, ckpt, todo, run, seed, checkpoint_every,
-                              optimizer, select, on_layer_done, stop_after, progress_fn)
+                              optimizer, select, on_layer_done, stop_after, progress_fn,
+                              deadline=deadline)
             if todo[0] not in run.completed:
                 break
             continue
         run = _run_group(curriculum, run_dir, ckpt, todo, run, seed, checkpoint_every,
-                         optimizer, select, on_layer_done, left, progress_fn)
+                         optimizer, select, on_layer_done, left, progress_fn, deadline)
         if not all(n in run.completed for n in todo):
             break
     return run
 
 
 def _run_group(curriculum, run_dir, ckpt, todo, run, seed, checkpoint_every, optimizer,
-               select, on_layer_done, left, progress_fn):
+               select, on_layer_done, left, progress_fn, deadline=None):
     """One group of a stage through ``train_stage``, resumed from the run's checkpoint
     (a concurrent one, or an ordinary one inside one of the group's layers)."""
     from oll.runner import _resume_state
@@ -233,7 +239,8 @@ def _run_group(curriculum, run_dir, ckpt, todo, run, seed, checkpoint_every, opt
     results = train_stage(curriculum, todo, base, seed, optimizer=optimizer, states=states,
                           rows={n: run.history.get(n, ()) for n in todo},
                           checkpoint_every=checkpoint_every, max_generations=left,
-                          select=select, checkpoint=saved, progress_fn=progress_fn)
+                          select=select, checkpoint=saved, progress_fn=progress_fn,
+                          deadline=deadline)
     now = _merge(curriculum, run, results)
     ran = sum(r.generation - start.get(r.name, 0) for r in results)
     return dataclasses.replace(now, pending=None, stage=None, ran=run.ran + ran)

@@ -88,6 +88,7 @@ def train(cfg: DictConfig):
     jax.config.update("jax_compilation_cache_dir", os.environ.get(
         "JAX_COMPILATION_CACHE_DIR", os.path.expanduser("~/.cache/oll/jax")))
     from oll.checkpoint import CheckpointError
+    from oll.deadline import Deadline
     from oll.optimize import OptimizerError, population_sharding
     from oll.runner import run_curriculum
     from oll.tasks import TaskError
@@ -96,13 +97,14 @@ def train(cfg: DictConfig):
     optimizer = dict(OmegaConf.to_container(cfg.optimizer, resolve=True), devices=cfg.devices)
     try:
         population_sharding(cfg.devices)  # as many devices as asked for are visible
-        result = run_curriculum(
-            cur, run_dir, seed=cfg.seed, checkpoint_every=cfg.checkpoint_every,
-            layers=list(cfg.layers) if cfg.layers else None, init_theta=init,
-            resume=cfg.resume, progress=cfg.progress, tensorboard=cfg.tensorboard,
-            optimizer=optimizer, select=cfg.select, agent_card=cfg.agent_card,
-            concurrent=cfg.concurrent_layers,
-            files={"config_resolved.yaml": OmegaConf.to_yaml(cfg, resolve=True)})
+        with Deadline(cfg.time_limit_s, catch_sigterm=True) as deadline:
+            result = run_curriculum(
+                cur, run_dir, seed=cfg.seed, checkpoint_every=cfg.checkpoint_every,
+                layers=list(cfg.layers) if cfg.layers else None, init_theta=init,
+                resume=cfg.resume, progress=cfg.progress, tensorboard=cfg.tensorboard,
+                optimizer=optimizer, select=cfg.select, agent_card=cfg.agent_card,
+                concurrent=cfg.concurrent_layers, deadline=deadline,
+                files={"config_resolved.yaml": OmegaConf.to_yaml(cfg, resolve=True)})
     except (CurriculumError, ParamError, TaskError, CheckpointError, OptimizerError) as e:
         raise SystemExit(f"error: {e}") from e
     print(f"run directory: {run_dir}")
@@ -116,6 +118,8 @@ def train(cfg: DictConfig):
                   f"of a bound: {', '.join(near)}")
     for path in result.cards:
         print(f"card: {path}")
+    if result.stopped:
+        print(f"stopped by the {result.stopped} after a checkpoint; the same command resumes")
     return result
 
 

@@ -31,11 +31,14 @@ for spec in ${LAYERS:-GetUp_Front_Primitive:4 GetUp_Back_Primitive:4 Kick_Long_P
     [ "$left" -lt 60 ] && break
     timer=""; [ -x /usr/bin/time ] && timer="/usr/bin/time -f %e_s_wall -a -o $root/$layer.time"
     t0=$(date +%s)
-    timeout -s KILL "$left" $timer \
+    timeout -s TERM -k 30 "$left" $timer \
       python3 scripts/train.py curriculum="$cur" "layers=[$layer]" budget.scenarios="$scen" \
       "${overrides[@]}" checkpoint_every=10 progress=false tensorboard=false run_dir="$root/$layer" \
+      time_limit_s=$(( left - 20 )) \
       >>"$root/$layer.log" 2>&1
-    echo $? >"$root/$layer.rc"
+    echo $? >"$root/$layer.rc"  # 0 only once the layer is learned (time_limit_s stops with 0)
+    [ "$(cat "$root/$layer.rc")" = 0 ] && [ ! -s "$root/$layer/params/$layer.txt" ] \
+      && echo stopped >"$root/$layer.rc"
     echo "$(( $(date +%s) - t0 ))_s_this_call" >>"$root/$layer.time"
     echo "== $layer rc=$(cat "$root/$layer.rc")"; tail -2 "$root/$layer.log"
   fi

@@ -7,7 +7,8 @@
 # to continue. A finished run is evaluated held out on MJX: the held-out course (6 legs) and
 # the 10 s forward course. Everything goes to $OUT/walk_run.tgz. The getups the walk uses
 # after a fall are the registry's (hand-written) unless EXTRA passes the learned ones, e.g.
-# EXTRA="init_params=[results/<getup run>/params/all.txt]".
+# EXTRA="init_params=[results/<getup run>/params/all.txt]". EVERY (default 10) is the
+# checkpoint interval in generations.
 set -u
 deadline=$(( $(date +%s) + ${1:-540} ))
 root=runs/walk
@@ -17,10 +18,11 @@ nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader | 
 if [ "$(cat "$root.rc" 2>/dev/null)" != 0 ]; then
   left=$(( deadline - $(date +%s) - 15 ))
   timer=""; [ -x /usr/bin/time ] && timer="/usr/bin/time -f %e_s_wall -a -o $root.time"
-  timeout -s KILL "$left" $timer python3 scripts/train.py curriculum=oll2014 \
-    "layers=[Walk_GoToTarget,Walk_Sprint]" checkpoint_every=10 progress=false \
-    tensorboard=false run_dir="$root" ${EXTRA:-} >>"$root.log" 2>&1
-  echo $? >"$root.rc"
+  timeout -s TERM -k 30 "$left" $timer python3 scripts/train.py curriculum=oll2014 \
+    "layers=[Walk_GoToTarget,Walk_Sprint]" checkpoint_every=${EVERY:-10} progress=false \
+    tensorboard=false run_dir="$root" time_limit_s=$(( left - 20 )) ${EXTRA:-} >>"$root.log" 2>&1
+  echo $? >"$root.rc"  # 0 only once both layers are learned (time_limit_s stops with 0)
+  [ "$(cat "$root.rc")" = 0 ] && [ ! -s "$root/params/all.txt" ] && echo stopped >"$root.rc"
   echo "== rc=$(cat "$root.rc")"; tail -3 "$root.log"
 fi
 if [ "$(cat "$root.rc")" = 0 ]; then
