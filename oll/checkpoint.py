@@ -59,7 +59,9 @@ class Checkpointer:
                 f"checkpoint {step} in {self.directory} is unreadable ({type(e).__name__}: "
                 f"{e}). It was left untouched: move it away to fall back to an earlier one, "
                 "or start a new run directory.") from e
-        saved = meta.get("identity", {})
+        from oll.tasks import with_legacy_defaults
+
+        saved = with_legacy_defaults(meta.get("identity", {}))
         for k, want in self.identity.items():
             if k in LATER_IDENTITY_KEYS and k not in saved:
                 if (step, k) in self._warned:

@@ -83,6 +83,9 @@ class RunFolder:
                     f"no {IDENTITY_FILE} or checkpoint saying which run; nothing was written: "
                     "use a new run directory")
             return  # a fresh folder, or an older run whose checkpoints carry its identity
+        from oll.tasks import with_legacy_defaults
+
+        saved = with_legacy_defaults(saved)  # options added since: their old behaviour
         wanted = json.loads(json.dumps(identity, default=float))
         for key in sorted(set(saved) | set(wanted)):
             if saved.get(key) != wanted.get(key):

@@ -37,6 +37,7 @@ from typing import Any
 _FACTORIES: dict[str, Callable] = {}
 _DECLS: dict[str, TaskDecl] = {}
 _BLOCK_PROVIDERS: list[Callable] = []
+_LEGACY: dict[str, dict] = {}  # provider -> {option: value before it existed}
 _DEFAULTS: dict[str, Callable[[], dict]] = {}
 _CARDS: dict[str, Callable] = {}
 
@@ -103,16 +104,36 @@ def register_blocks(provider: Callable):
     return provider
 
 
-def register_defaults(name: str):
+def register_defaults(name: str, legacy: dict | None = None):
     """Decorator: ``fn() -> dict`` (JSON-able) of defaults that results depend on without a
     curriculum saying so (e.g. the physics options of ``envs``). They join every run's
-    checkpoint identity, so a run is never resumed under different defaults."""
+    checkpoint identity, so a run is never resumed under different defaults.
+
+    ``legacy`` ({option: value}) names options added to ``fn``'s dict after runs had been
+    recorded without them, each with the value that reproduces the behaviour from before it
+    existed: a recorded identity that lacks such an option is read as holding that value
+    (``with_legacy_defaults``), so those runs still resume, and only those."""
 
     def deco(fn):
         _DEFAULTS[name] = fn
+        _LEGACY[name] = dict(legacy or {})
         return fn
 
     return deco
+
+
+def with_legacy_defaults(identity: dict) -> dict:
+    """A recorded run identity with every registered provider's ``legacy`` option values
+    filled in where the identity records that provider's defaults but not the option."""
+    _import_providers()
+    recorded = identity.get("defaults") if isinstance(identity, dict) else None
+    if not isinstance(recorded, dict):
+        return identity
+    filled = dict(recorded)
+    for name, legacy in _LEGACY.items():
+        if isinstance(filled.get(name), dict) and legacy:
+            filled[name] = {**legacy, **filled[name]}
+    return dict(identity, defaults=filled)
 
 
 def register_card(name: str):

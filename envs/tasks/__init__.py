@@ -17,9 +17,10 @@ from envs.tasks import (  # noqa: F401  (registers tasks and providers)
 from oll.tasks import register_card, register_defaults
 
 
-@register_defaults("envs.physics")
+@register_defaults("envs.physics", legacy={"sole_spheres": False})
 def physics_defaults():
-    """The default physics options (envs.nao.model.BuildOptions) every task builds on."""
+    """The default physics options (envs.nao.model.BuildOptions) every task builds on.
+    ``sole_spheres`` came later; runs recorded before it had the box soles (false)."""
     from envs.tasks.base import physics_defaults as defaults
 
     return defaults()
