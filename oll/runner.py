@@ -441,17 +441,20 @@ def layer_search(curriculum, name, theta, seed, optimizer, evaluate):
 
 
 def export_latest(curriculum: Curriculum, run_dir: str, seed: int = 0,
-                  layers: Sequence[str] | None = None, optimizer: dict | None = None) -> dict:
+                  layers: Sequence[str] | None = None, optimizer: dict | None = None,
+                  init_theta: np.ndarray | None = None) -> dict:
     """Write the parameter files of a run's latest checkpoint, also one taken mid-layer.
 
     For a layer still in progress (a run killed, or out of time) this writes
     ``params/<layer>.g<N>.mean.txt`` and ``.g<N>.best.txt`` (search mean and best candidate
     after N generations, over the values learned before it) and its learning curve so far,
     without building the layer's task or touching the checkpoints. The arguments must be
-    those of the run (its identity is checked). Returns what was written.
+    those of the run (its identity is checked), ``init_theta`` too when the run started
+    from parameter files (train.py's ``init_params``). Returns what was written.
     """
     reg = curriculum.registry
-    _, identity = _run_identity(curriculum, seed, layers, optimizer)
+    _, identity = _run_identity(curriculum, seed, layers, optimizer,
+                                None if init_theta is None else reg.check(init_theta))
     for key in ("defaults", "tasks"):  # exporting simulates nothing: any task rules will do
         identity.pop(key)
     ckpt = Checkpointer(os.path.join(run_dir, "checkpoints"), identity)

@@ -8,6 +8,8 @@ A run killed (or out of time) mid-layer has no ``params/<layer>.txt`` yet; this 
 last checkpoint (generation N) so the search so far can be evaluated (``scripts/
 eval_layer.py --params ...``) or replayed. It reads the run's ``config_resolved.yaml``,
 builds no task and leaves the checkpoints as they are; training the same command resumes.
+A run started from ``init_params`` needs those files at the paths it was given (run it
+from the directory train.py ran in).
 """
 import argparse
 import json
@@ -25,6 +27,7 @@ def main(argv=None):
     from oll.checkpoint import CheckpointError
     from oll.config import build_curriculum
     from oll.curriculum import CurriculumError
+    from oll.params import ParamError
     from oll.runner import export_latest
 
     cfg_path = os.path.join(a.run_dir, "config_resolved.yaml")
@@ -36,10 +39,13 @@ def main(argv=None):
                                OmegaConf.to_container(cfg.budget, resolve=True),
                                OmegaConf.to_container(cfg.task_options, resolve=True),
                                cfg.variant)
+        init = cfg.get("init_params") or []  # paths as train.py was given them (its cwd)
+        init = cur.registry.read_param_files(list(init)) if init else None
         out = export_latest(cur, a.run_dir, seed=cfg.seed,
                             layers=list(cfg.layers) if cfg.layers else None,
-                            optimizer=OmegaConf.to_container(cfg.optimizer, resolve=True))
-    except (CheckpointError, CurriculumError) as e:
+                            optimizer=OmegaConf.to_container(cfg.optimizer, resolve=True),
+                            init_theta=init)
+    except (CheckpointError, CurriculumError, ParamError) as e:
         raise SystemExit(f"error: {e}")
     if a.json:
         print(json.dumps(out))

@@ -308,3 +308,19 @@ def test_a_changed_task_default_refuses_the_old_checkpoint(tmp_path, monkeypatch
         with pytest.raises(CheckpointError, match=r"checkpoint 4 .* tasks\.Sub_A\.noise"):
             run(cur, tmp_path)
     assert run(cur, tmp_path).completed == ["Sub_A"]
+
+
+def test_export_latest_of_a_run_started_from_init_params(tmp_path):
+    """A run started from parameter files exports with the same start (its identity holds
+    their digest); without it, the export is refused and nothing is written."""
+    from oll.runner import export_latest
+
+    cur = small_curriculum()
+    init = np.array(cur.registry.defaults, np.float64)
+    init[0] += 0.25
+    run(cur, tmp_path, stop_after_generations=8, init_theta=init)
+    with pytest.raises(CheckpointError, match="init"):
+        export_latest(cur, str(tmp_path), seed=3)
+    assert not (tmp_path / "params").exists()
+    out = export_latest(cur, str(tmp_path), seed=3, init_theta=init)
+    assert (out["layer"], out["generation"]) == ("Sub_A", 8)
