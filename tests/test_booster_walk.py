@@ -88,6 +88,7 @@ def test_ik_round_trip_against_mujoco_fk(robot_model):
     assert rot_err < 0.01, rot_err
 
 
+@pytest.mark.slow  # 13 s of compiles; the IK round trip itself is tested unbatched above
 def test_ik_vmaps_and_differentiates():
     m = build_model("T1")
     g = legs.geometry_from_model(m, "T1")

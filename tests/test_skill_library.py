@@ -157,6 +157,8 @@ def test_getup_replay_reports_the_task_metrics(world, name, face_down):
     assert met["fitness"] == -met["time_not_standing"], met
 
 
+@pytest.mark.slow  # 16 s (a subprocess); test_evaluate_reports_the_metric_names_of_eval_layer
+# covers the same measurement in-process, test_walk_course the evaluate.py CLI's JSON
 def test_evaluate_cli_prints_one_json_object():
     r = subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "evaluate.py"), "kick_fast",
                         "--body-type", "0", "--json", "--after", "1"],
