@@ -123,8 +123,22 @@ def train(cfg: DictConfig):
     return result
 
 
+def drop_unused_hydra_dir(cfg: DictConfig):
+    """hydra makes its run directory (``runs/<curriculum>/<overrides>``) before ``main``;
+    with ``run_dir`` set elsewhere it stays empty: remove it then (only if empty)."""
+    from hydra.core.hydra_config import HydraConfig
+
+    if not HydraConfig.initialized():
+        return
+    out = HydraConfig.get().runtime.output_dir
+    if os.path.abspath(out) != os.path.abspath(cfg.run_dir) and os.path.isdir(out) \
+            and not os.listdir(out):
+        os.rmdir(out)
+
+
 @hydra.main(config_path=CONFIG_DIR, config_name="config", version_base="1.3")
 def main(cfg: DictConfig):
+    drop_unused_hydra_dir(cfg)
     train(cfg)
 
 

@@ -108,3 +108,23 @@ def test_train_script_stops_at_its_time_limit(tmp_path):
     p = _train(tmp_path, "budget.generations=20")
     out, _ = p.communicate(timeout=600)
     assert p.returncode == 0 and (tmp_path / "params" / "all.txt").exists(), out
+
+
+def test_train_script_leaves_no_empty_hydra_dir_beside_run_dir(tmp_path):
+    """With run_dir set, hydra's own run directory (runs/<curriculum>/<overrides>, made
+    before main) is removed again when empty; the run folder is where run_dir says."""
+    import subprocess
+    import sys
+
+    from test_resume import ROOT
+
+    work = tmp_path / "cwd"
+    work.mkdir()
+    r = subprocess.run([sys.executable, os.path.join(ROOT, "scripts/train.py"),
+                        f"run_dir={tmp_path / 'run'}", "progress=false", "tensorboard=false",
+                        "budget.generations=2", "budget.population=4", "layers=[Sub_A]"],
+                       cwd=work, capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert (tmp_path / "run" / "params" / "Sub_A.txt").exists()
+    left = [str(p.relative_to(work)) for p in work.rglob("*") if p.is_dir()]
+    assert all(p in ("runs", "runs/synthetic") for p in left), left  # no runs/synthetic/<...>
