@@ -62,10 +62,13 @@ class EpochsThenStop(Deadline):
             self.reason = "time limit"
 
 
-@pytest.mark.parametrize("concurrent", [False, True])
+@pytest.mark.parametrize("concurrent", [
+    True,  # Sub_A + Sub_B in one program (oll.stage), then Joint alone (oll.runner)
+    pytest.param(False, marks=pytest.mark.slow),  # one layer at a time throughout
+])
 def test_stopped_run_resumes_bit_identical(tmp_path, concurrent):
-    """Stops inside the first layer, inside a later one (which builds on the first), and
-    resumes each time to the uninterrupted run's parameters, metrics and files."""
+    """Stops inside the first stage, inside the later layer that builds on it, and resumes
+    each time to the uninterrupted run's parameters, metrics and files."""
     cur = small_curriculum()
     if concurrent:
         assert any(len(g) > 1 for g in concurrent_groups(cur, list(cur.order)))
@@ -95,36 +98,31 @@ def test_time_limit_config_value_is_checked():
             check_values({"time_limit_s": bad})
 
 
-def test_train_script_stops_at_its_time_limit(tmp_path):
-    """scripts/train.py time_limit_s: the first epoch always runs, then the limit stops it;
-    the same command without the limit finishes the run."""
-    from test_resume import _train
-
-    p = _train(tmp_path, "budget.generations=20", "time_limit_s=0.001")
-    out, _ = p.communicate(timeout=600)
-    assert p.returncode == 0, out
-    assert "stopped by the time limit after a checkpoint" in out
-    assert not (tmp_path / "params" / "all.txt").exists()
-    p = _train(tmp_path, "budget.generations=20")
-    out, _ = p.communicate(timeout=600)
-    assert p.returncode == 0 and (tmp_path / "params" / "all.txt").exists(), out
-
-
-def test_train_script_leaves_no_empty_hydra_dir_beside_run_dir(tmp_path):
-    """With run_dir set, hydra's own run directory (runs/<curriculum>/<overrides>, made
-    before main) is removed again when empty; the run folder is where run_dir says."""
+def _train_in(cwd, run_dir, *extra):
+    """scripts/train.py from another working directory (where hydra makes its own)."""
     import subprocess
     import sys
 
-    from test_resume import ROOT
+    from test_resume import ROOT, SMALL
 
-    work = tmp_path / "cwd"
+    return subprocess.run([sys.executable, os.path.join(ROOT, "scripts/train.py"),
+                           f"run_dir={run_dir}", "progress=false", "tensorboard=false",
+                           "checkpoint_every=5", *SMALL, *extra],
+                          cwd=cwd, capture_output=True, text=True, timeout=600)
+
+
+def test_train_script_stops_at_its_time_limit(tmp_path):
+    """scripts/train.py time_limit_s: the first epoch always runs, then the limit stops it;
+    the same command without the limit finishes the run. hydra's own run directory
+    (runs/<curriculum>/<overrides>, made before main) is removed again when run_dir is
+    elsewhere and it stayed empty."""
+    work, run_dir = tmp_path / "cwd", tmp_path / "run"
     work.mkdir()
-    r = subprocess.run([sys.executable, os.path.join(ROOT, "scripts/train.py"),
-                        f"run_dir={tmp_path / 'run'}", "progress=false", "tensorboard=false",
-                        "budget.generations=2", "budget.population=4", "layers=[Sub_A]"],
-                       cwd=work, capture_output=True, text=True, timeout=600)
+    r = _train_in(work, run_dir, "budget.generations=20", "time_limit_s=0.001")
     assert r.returncode == 0, r.stdout + r.stderr
-    assert (tmp_path / "run" / "params" / "Sub_A.txt").exists()
+    assert "stopped by the time limit after a checkpoint" in r.stdout
+    assert not (run_dir / "params" / "all.txt").exists()
+    r = _train_in(work, run_dir, "budget.generations=20")
+    assert r.returncode == 0 and (run_dir / "params" / "all.txt").exists(), r.stdout + r.stderr
     left = [str(p.relative_to(work)) for p in work.rglob("*") if p.is_dir()]
     assert all(p in ("runs", "runs/synthetic") for p in left), left  # no runs/synthetic/<...>
