@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# The GPU work still open after 2026-12-23, in priority order, for one device call:
+#   bash results/gpu_next.sh SECONDS        (carry .whl, runs/walk, runs/t1)
+# 1. Walk_GoToTarget generations 201-300, then Walk_Sprint (issue 16):
+#    results/walk_runs/gpu_walk.sh in runs/walk (set up once from the committed run:
+#    cp -r results/walk_runs/goto_h200_2026-12-23/walk runs/walk).
+# 2. With the time left, T1_Walk_ToTarget generations 31-150 (issue 20):
+#    results/reruns_2026-12-16/gpu_reruns.sh in runs/t1 (set up once:
+#    mkdir -p runs/t1 && cp -r results/t1_walk_gpu_2026-12-23/T1_Walk_ToTarget runs/t1/).
+# Each step stops at its time limit after a checkpoint and resumes in the next call; the
+# compilation caches live in the run folders (runs/walk/jaxcache, runs/t1/jaxcache), so a
+# later call skips most of the compile. Outputs: $OUT/walk_run.tgz, $OUT/t1.tgz.
+set -u
+end=$(( $(date +%s) + ${1:-560} ))
+here=$(cd "$(dirname "$0")/.." && pwd)
+cd "$here"
+if [ "$(cat runs/walk.rc 2>/dev/null)" != 0 ] || [ ! -s runs/walk.Walk_Sprint.forward10.eval.json ]; then
+  JAX_COMPILATION_CACHE_DIR=$PWD/runs/walk/jaxcache EVERY=5 \
+    EXTRA="init_params=[results/getup_reruns_2026-12-23/GetUp_Back_Primitive/params/GetUp_Back_Primitive.txt]" \
+    bash results/walk_runs/gpu_walk.sh $(( end - $(date +%s) ))
+fi
+left=$(( end - $(date +%s) ))
+if [ "$left" -gt 150 ] && [ -d runs/t1/T1_Walk_ToTarget ]; then
+  JAX_COMPILATION_CACHE_DIR=$PWD/runs/t1/jaxcache CURRICULUM=t1 ROOT=runs/t1 \
+    LAYERS="T1_Walk_ToTarget:16" bash results/reruns_2026-12-16/gpu_reruns.sh "$left"
+fi
