@@ -23,6 +23,7 @@ train_ancestors: false
 init_params: []
 heldout_seed: 1
 checkpoint_every: 10
+time_limit_s: null       # stop between epochs (each checkpointed); SIGTERM likewise
 progress: true
 task_options: {}
 task_packages: [oll.synthetic, envs.tasks]
@@ -45,6 +46,6 @@ hydra:
     chdir: false
     config:
       override_dirname:
-        exclude_keys: [progress, checkpoint_every, run_dir]
+        exclude_keys: [progress, checkpoint_every, run_dir, time_limit_s]
   run:
     dir: studies/leottau/${layer}/${hydra.job.override_dirname}

@@ -21,6 +21,8 @@ train_ancestors: true    # learn the layers it builds on first (seed 0), in <run
 init_params: []          # parameter files applied onto the defaults (then the ancestors run)
 heldout_seed: 1          # scenarios on which each run's final search mean is evaluated again
 checkpoint_every: 10
+time_limit_s: null       # stop between epochs (each checkpointed) before this many seconds
+                         # have passed; SIGTERM stops the same way (oll/deadline.py)
 progress: true
 task_options: {}
 task_packages: [oll.synthetic, envs.tasks]   # imported to find the layers' tasks
@@ -38,6 +40,6 @@ hydra:
     chdir: false
     config:
       override_dirname:
-        exclude_keys: [progress, checkpoint_every, run_dir]
+        exclude_keys: [progress, checkpoint_every, run_dir, time_limit_s]
   run:
     dir: studies/${oc.select:curriculum.name,unnamed}/${layer}/${hydra.job.override_dirname}

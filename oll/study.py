@@ -41,6 +41,7 @@ import numpy as np
 from oll import tasks as task_registry
 from oll.checkpoint import Checkpointer, CheckpointError
 from oll.curriculum import Curriculum, CurriculumError
+from oll.deadline import Deadline, expired
 from oll.optimize import LayerOptimizer, run_steps
 from oll.rundir import RunFolder
 from oll.runner import _digest, _in_bounds, check_search_finite, layer_search, search_digest
@@ -59,6 +60,7 @@ class StudyResult:
     variants: dict  # variant -> {metric: {mean, se, n, values}}
     history: dict  # "variant/s<seed>" -> per-generation rows
     run_dir: str
+    stopped: str | None = None  # why a deadline ended the call early (oll.deadline)
 
 
 @dataclasses.dataclass
@@ -78,7 +80,8 @@ def run_study(curricula: Mapping[str, Curriculum], layer: str, seeds: Sequence[i
               optimizer: dict | None = None, heldout_seed: int = 1,
               progress_fn: Callable[[int, dict], None] | None = None,
               stop_after_generations: int | None = None,
-              files: dict | None = None, merge_evaluations: bool = True) -> StudyResult:
+              files: dict | None = None, merge_evaluations: bool = True,
+              deadline: Deadline | None = None) -> StudyResult:
     """Train ``layer`` of every curriculum in ``curricula`` ({variant: Curriculum}) once per
     seed, all runs in one program (see the module docstring).
 
@@ -95,6 +98,9 @@ def run_study(curricula: Mapping[str, Curriculum], layer: str, seeds: Sequence[i
     training each run alone everywhere: on CPU, MJX's batched physics rounds its last bits
     differently at another batch size (measured on a kick fitness: 0.10171562 at batch 4,
     0.10171604 at batch 8), while the analytic benchmark is bit-identical either way.
+
+    ``deadline`` (``oll.deadline.Deadline``) ends the call between epochs, right after an
+    epoch's checkpoint (``StudyResult.stopped`` says why); the same call resumes.
     """
     if not curricula:
         raise StudyError("a study needs at least one variant")
@@ -132,7 +138,7 @@ def run_study(curricula: Mapping[str, Curriculum], layer: str, seeds: Sequence[i
             study = _Study(curricula, layer, seeds, theta, optimizer, generations,
                            merge_evaluations)
             return study.run(run_dir, folder, ckpt, identity, checkpoint_every, heldout_seed,
-                             progress_fn, stop_after_generations, files or {})
+                             progress_fn, stop_after_generations, files or {}, deadline)
         finally:
             ckpt.close()
 
@@ -141,7 +147,7 @@ def run_ancestors_then_study(curricula: Mapping[str, Curriculum], layer: str,
                              seeds: Sequence[int], run_dir: str,
                              init_theta: np.ndarray | None = None, train_ancestors: bool = True,
                              optimizer: dict | None = None, checkpoint_every: int = 10,
-                             **study_kw) -> StudyResult:
+                             deadline: Deadline | None = None, **study_kw) -> StudyResult:
     """``run_study`` on top of the layers ``layer`` builds on, learned first, once (seed 0,
     the first variant's curriculum) in ``<run_dir>/ancestors`` (resumable like any run),
     as the article learned the approach and the kick before comparing paradigms on
@@ -155,10 +161,14 @@ def run_ancestors_then_study(curricula: Mapping[str, Curriculum], layer: str,
     if train_ancestors and ancestors:
         r = run_curriculum(first, os.path.join(run_dir, "ancestors"), seed=0, layers=ancestors,
                            init_theta=init_theta, progress=False, tensorboard=False,
-                           optimizer=optimizer, checkpoint_every=checkpoint_every)
+                           optimizer=optimizer, checkpoint_every=checkpoint_every,
+                           deadline=deadline)
+        if r.stopped:
+            return StudyResult({}, {}, {}, run_dir, stopped=r.stopped)
         init_theta = r.theta
     return run_study(curricula, layer, seeds, run_dir, init_theta=init_theta,
-                     optimizer=optimizer, checkpoint_every=checkpoint_every, **study_kw)
+                     optimizer=optimizer, checkpoint_every=checkpoint_every,
+                     deadline=deadline, **study_kw)
 
 
 def _identity(curricula, layer, seeds, generations, optimizer, theta, heldout_seed):
@@ -298,7 +308,7 @@ class _Study:
 
     # -- host loop -----------------------------------------------------------------------------
     def run(self, run_dir, folder, ckpt, identity, checkpoint_every, heldout_seed,
-            progress_fn, stop_after_generations, files):
+            progress_fn, stop_after_generations, files, deadline=None):
         theta = self.arms[0].opt.problem.base  # only a template for the store's shape
         states = self.init(theta)
         labels = [[run_label(a.variant, s) for s in self.seeds] for a in self.arms]
@@ -318,13 +328,15 @@ class _Study:
             folder.write_text(rel, text)
         _write_metrics(run_dir, history)
         ran = 0
-        while _generation(states) < self.generations:
+        while _generation(states) < self.generations and not expired(deadline):
             n = min(checkpoint_every, self.generations - _generation(states))
             self.step_fn(states)
             t0 = time.perf_counter()
             states, metrics = self.epoch(states, n)
             metrics = jax.device_get(metrics)
             wall = time.perf_counter() - t0
+            if deadline is not None:
+                deadline.epoch_done(wall)
             for a, arm in enumerate(self.arms):
                 for r, seed in enumerate(self.seeds):
                     check_search_finite(labels[a][r], states[a][r], arm.opt)
@@ -338,9 +350,11 @@ class _Study:
                 progress_fn(_generation(states), {k: v[-1] for k, v in history.items()})
             if stop_after_generations is not None and ran >= stop_after_generations:
                 break
+        done = _generation(states) >= self.generations
         results = self._finish(run_dir, states, history, heldout_seed) \
-            if _generation(states) >= self.generations else {"runs": {}, "variants": {}}
-        return StudyResult(results["runs"], results["variants"], history, run_dir)
+            if done else {"runs": {}, "variants": {}}
+        stopped = deadline.reason if deadline is not None and not done else None
+        return StudyResult(results["runs"], results["variants"], history, run_dir, stopped)
 
     def _digests(self):
         return {a.variant: search_digest(a.opt) for a in self.arms}

@@ -26,6 +26,7 @@ def study(cfg: DictConfig):
     from oll.config import (STUDY_CHECKS, ConfigError, build_curriculum, check_config,
                             check_layers, train_schema)
     from oll.curriculum import CurriculumError
+    from oll.deadline import Deadline
     from oll.optimize import OptimizerError
     from oll.params import ParamError
     from oll.study import StudyError, run_ancestors_then_study
@@ -59,16 +60,20 @@ def study(cfg: DictConfig):
             print(f"generation {gen}: best so far {best}", flush=True)
 
     try:
-        result = run_ancestors_then_study(
-            curricula, cfg.layer, list(cfg.seeds), cfg.run_dir, init_theta=init,
-            train_ancestors=cfg.train_ancestors, generations=cfg.generations,
-            checkpoint_every=cfg.checkpoint_every, optimizer=optimizer,
-            heldout_seed=cfg.heldout_seed, progress_fn=progress,
-            files={"config_resolved.yaml": OmegaConf.to_yaml(cfg, resolve=True)})
+        with Deadline(cfg.time_limit_s, catch_sigterm=True) as deadline:
+            result = run_ancestors_then_study(
+                curricula, cfg.layer, list(cfg.seeds), cfg.run_dir, init_theta=init,
+                train_ancestors=cfg.train_ancestors, generations=cfg.generations,
+                checkpoint_every=cfg.checkpoint_every, optimizer=optimizer,
+                heldout_seed=cfg.heldout_seed, progress_fn=progress, deadline=deadline,
+                files={"config_resolved.yaml": OmegaConf.to_yaml(cfg, resolve=True)})
     except (CurriculumError, ParamError, TaskError, CheckpointError, OptimizerError,
             StudyError) as e:
         raise SystemExit(f"error: {e}") from e
     print(f"study directory: {cfg.run_dir}")
+    if result.stopped:
+        print(f"stopped by the {result.stopped} after a checkpoint; the same command resumes")
+        return result
     with open(os.path.join(cfg.run_dir, "study.md")) as f:
         print(f.read())
     if tradeoff is not None and result.runs:  # performance vs learning speed (oll.tradeoff)

@@ -171,3 +171,27 @@ def test_study_script(tmp_path):
     res = json.loads((tmp_path / "ok" / "results.json").read_text())
     assert set(res["runs"]) == {"seam/s0", "seam/s1", "sll/s0", "sll/s1"}
     assert (tmp_path / "ok" / "ancestors" / "params" / "all.txt").exists()
+
+
+def test_a_time_limit_stops_the_study_and_its_ancestors_after_a_checkpoint(tmp_path, store):
+    """oll.deadline inside a study: the ancestors' run and the study itself stop right after
+    an epoch's checkpoint, and the same call resumes to the uninterrupted study."""
+    from test_deadline import EpochsThenStop
+
+    curs = variants("seam", "sll")
+    ref = run_study(curs, "Joint", [0, 1], str(tmp_path / "ref"), init_theta=store,
+                    generations=12, checkpoint_every=4)
+    d = str(tmp_path / "cut")
+    part = run_study(curs, "Joint", [0, 1], d, init_theta=store, generations=12,
+                     checkpoint_every=4, deadline=EpochsThenStop(2))
+    assert part.stopped == "time limit" and part.runs == {}
+    assert len((tmp_path / "cut" / "metrics.jsonl").read_text().splitlines()) == 2 * 2 * 8
+    done = run_study(curs, "Joint", [0, 1], d, init_theta=store, generations=12,
+                     checkpoint_every=4)
+    assert done.stopped is None and done.runs == ref.runs
+    for lab in ref.history:
+        assert _trace(ref.history[lab]) == _trace(done.history[lab])
+    anc = run_ancestors_then_study(curs, "Joint", [0], str(tmp_path / "anc"), generations=4,
+                                   checkpoint_every=5, deadline=EpochsThenStop(1))
+    assert anc.stopped == "time limit" and anc.runs == {}
+    assert not (tmp_path / "anc" / "run.json").exists()  # the study itself not begun
