@@ -4,8 +4,9 @@
 #   bash results/walk_runs/gpu_walk.sh SECONDS
 # Walk_GoToTarget first, then Walk_Sprint (which uses and is seeded from it: one run folder,
 # runs/walk/, trains both in order). Checkpoints every 10 generations; carry runs/walk back
-# to continue. A finished run is evaluated held out on MJX: the held-out course (6 legs) and
-# the 10 s forward course. Everything goes to $OUT/walk_run.tgz. The getups the walk uses
+# to continue. A finished run is evaluated held out on MJX: the held-out course (6 legs, 4
+# start draws each: one draw per leg missed the falls on 2026-12-23) and the 10 s forward
+# course. Everything goes to $OUT/walk_run.tgz. The getups the walk uses
 # after a fall are the registry's (hand-written) unless EXTRA passes the learned ones, e.g.
 # EXTRA="init_params=[results/<getup run>/params/all.txt]". EVERY (default 10) is the
 # checkpoint interval in generations.
@@ -27,7 +28,7 @@ if [ "$(cat "$root.rc" 2>/dev/null)" != 0 ]; then
 fi
 if [ "$(cat "$root.rc")" = 0 ]; then
   for layer in Walk_GoToTarget Walk_Sprint; do
-    for c in heldout:6 forward10:1; do
+    for c in heldout:24 forward10:1; do  # heldout: 4 start draws per leg
       out="$root.$layer.${c%%:*}.eval.json"
       [ -s "$out" ] && continue
       left=$(( deadline - $(date +%s) - 10 )); [ "$left" -lt 60 ] && break 2
