@@ -1,0 +1,61 @@
+"""Exploration (not project code): CMA-ES (evosax) over a T1 getup's 40 keyframe values,
+scored by the task's own measurement (envs.booster.tasks.getup.score) in MuJoCo C after
+lie_down falls of several strengths."""
+import sys, copy, json, time, math
+import os
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, '..', '..'))  # the repository root
+import numpy as np, jax, jax.numpy as jnp
+from evosax.algorithms import CMA_ES
+from envs.booster.model import build_model
+from envs.booster.sim import CSim
+from envs.booster import skills as CS
+from envs.booster.tasks import common, getup as G
+from envs.skills.compiler import load_skill
+
+face = sys.argv[1] == "front"
+gens = int(sys.argv[2]); pop = int(sys.argv[3])
+name = "t1_getup_front" if face else "t1_getup_back"
+sk = load_skill(name, robot="T1")
+FALLS = [(2.0, 0.0), (1.0, 0.0), (3.0, 0.5)]
+m = build_model("T1")
+starts = []
+for p, r in FALLS:
+    sim = CSim(m, "T1"); CS.lie_down(sim, face, pitch_rate=p, roll_rate=r)
+    starts.append((sim.d.qpos.copy(), sim.d.qvel.copy(), sim.d.time))
+
+def score(theta):
+    out = []
+    for qp, qv, t0 in starts:
+        sim = CSim(m, "T1"); sim.d.qpos[:] = qp; sim.d.qvel[:] = qv
+        import mujoco; mujoco.mj_forward(sim.m, sim.d)
+        n_skill = len(CS.skill_targets(sk, theta, sim.q)[0])
+        hold = max(G.WINDOW - n_skill * common.CYCLE, 0.0) + common.CYCLE
+        tr = CS.run_skill(sim, sk, theta, hold=hold)
+        f, _ = G.score(common.standing(tr), 0.0, G.WINDOW)
+        out.append(float(f))
+    return float(np.mean(out)), out
+
+lo, hi, sc, d0 = sk.lower, sk.upper, sk.scales, sk.defaults
+es = CMA_ES(population_size=pop, solution=jnp.zeros(len(d0)))
+params = es.default_params.replace(std_init=1.0)
+key = jax.random.PRNGKey(0)
+state = es.init(key, jnp.zeros(len(d0)), params)
+f0, per0 = score(d0)
+print("start", f0, per0, flush=True)
+best = (f0, d0, per0)
+t = time.time()
+for g in range(gens):
+    key, ka, kt = jax.random.split(key, 3)
+    z, state = es.ask(ka, state, params)
+    th = np.clip(d0 + np.asarray(z) * sc, lo, hi)
+    fs = []
+    for i in range(pop):
+        f, per = score(th[i]); fs.append(f)
+        if f > best[0]:
+            best = (f, th[i].copy(), per)
+    pen = np.sum(((d0 + np.asarray(z) * sc) - th) ** 2 / sc ** 2, axis=1)  # outside the box
+    state, _ = es.tell(kt, z, -(np.asarray(fs) - pen), state, params)
+    mean_th = np.clip(d0 + np.asarray(state.mean) * sc, lo, hi)
+    print(g, round(float(np.mean(fs)), 3), round(max(fs), 3), 'best', round(best[0], 3), best[2], round(time.time() - t), flush=True)
+    json.dump({"best": best[0], "per": best[2], "theta": best[1].tolist(), "mean": mean_th.tolist(), "names": list(sk.param_names)}, open(os.path.join(HERE, f"out_{name}.json"), "w"))
