@@ -1,7 +1,6 @@
 import sys, json
 import os
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.join(HERE, '..', '..'))  # the repository root
 import numpy as np, mujoco
 from envs.booster.model import build_model
 from envs.booster.sim import CSim

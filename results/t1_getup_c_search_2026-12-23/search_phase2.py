@@ -4,7 +4,6 @@ lie_down falls of several strengths."""
 import sys, copy, json, time, math
 import os
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.join(HERE, '..', '..'))  # the repository root
 import numpy as np, jax, jax.numpy as jnp
 from evosax.algorithms import CMA_ES
 from envs.booster.model import build_model
