@@ -7,6 +7,8 @@
 # per generation alone and shared are written to $OUT/concurrency.txt; if sharing slows the
 # walk by more than SLOWDOWN (default 1.3) times, the T1 run is sent SIGTERM and stops
 # after its running epoch (resumable), so the walk, which issue 16 waits on, keeps the card.
+# T1_LAYERS (gpu_reruns.sh's LAYERS, default "T1_Walk_ToTarget:16") picks the T1 layers, e.g.
+#   T1_LAYERS="T1_GetUp_Back:16:init_params=[results/t1_getup_c_search_2026-12-23/t1_getup_back.taskstarts.best.txt]"
 # Each process gets MEM (default 0.45) of the card's memory. Outputs: $OUT/walk_run.tgz,
 # $OUT/t1.tgz, $OUT/concurrency.txt, $OUT/*.out.
 set -u
@@ -33,11 +35,17 @@ n1=$(( n0 + 5 ))  # the resume's first epoch may hold cache loading: left out
 alone=$(rate $metrics $n1)
 echo "$(date -u +%T) walk alone: $alone (s/gen, rows); gpu $(gpu)" | tee -a "$report"
 left=$(( end - $(date +%s) ))
-if [ "$left" -gt 200 ] && [ -d runs/t1/T1_Walk_ToTarget ] && kill -0 $walk 2>/dev/null; then
-  t1m=runs/t1/T1_Walk_ToTarget/metrics.jsonl
+t1layers=${T1_LAYERS:-T1_Walk_ToTarget:16}
+first=""  # the first T1 layer not learned yet: its metrics tell when the T1 run is running
+for spec in $t1layers; do
+  [ "$(cat "runs/t1/${spec%%:*}.rc" 2>/dev/null)" != 0 ] && { first=${spec%%:*}; break; }
+done
+if [ "$left" -gt 200 ] && [ -n "$first" ] && kill -0 $walk 2>/dev/null; then
+  mkdir -p runs/t1
+  t1m=runs/t1/$first/metrics.jsonl
   m0=$(rows $t1m)
   JAX_COMPILATION_CACHE_DIR=$PWD/runs/t1/jaxcache CURRICULUM=t1 ROOT=runs/t1 \
-    LAYERS="T1_Walk_ToTarget:16" bash results/reruns_2026-12-16/gpu_reruns.sh "$left" \
+    LAYERS="$t1layers" bash results/reruns_2026-12-16/gpu_reruns.sh "$left" \
     >"$OUT/t1.out" 2>&1 &
   t1=$!
   until [ "$(rows $t1m)" -gt "$m0" ] || ! kill -0 $t1 2>/dev/null; do sleep 2; done
