@@ -63,23 +63,6 @@ def policy(amp, obs, st):
     return stand + amp * jnp.sin(2 * jnp.pi * obs.time) * mask, st
 
 
-def initial_states(m, mm, batch):
-    """Beam on MuJoCo C, put into MJX, and repeat over the batch (no extra JAX compile)."""
-    import jax
-    import jax.numpy as jnp
-    import mujoco
-
-    from envs import field
-    from envs import rollout as R
-    from envs.nao import stand_pose
-
-    mjx = _quiet_import_mjx()
-    d = mujoco.MjData(m)
-    field.beam(m, d, [(0.0, 0.0, 0.0)], stand_pose(0), ball=(0.3, 0.0))
-    s1 = R.init_state(mm, mjx.put_data(m, d), jnp.zeros((), jnp.int32))
-    return jax.tree_util.tree_map(lambda x: jnp.repeat(x[None], batch, 0), s1)
-
-
 def bench_one(variant, batch, cycles, repeats=2):
     import jax
     import jax.numpy as jnp
@@ -87,13 +70,14 @@ def bench_one(variant, batch, cycles, repeats=2):
 
     from envs import rollout as R
     from envs.nao import build_model
+    from envs.nao.profile import standing_states
     from envs.nao.solver import uses_exact_linesearch
 
     mjx = _quiet_import_mjx()
     opts, ball, _ = VARIANTS[variant]
     m = build_model(0, with_ball=ball, **opts)
     mm = mjx.put_model(m)
-    states = initial_states(m, mm, batch)
+    states = standing_states(m, mm, batch, qvel_noise=0.0)  # identical worlds
     amps = jnp.asarray(np.random.default_rng(0).uniform(0.0, 0.5, batch), jnp.float32)
     n_sub = R.substeps(mm)
     t0 = time.perf_counter()
