@@ -10,6 +10,11 @@
 # Each step stops at its time limit after a checkpoint and resumes in the next call; the
 # compilation caches live in the run folders (runs/walk/jaxcache, runs/t1/jaxcache), so a
 # later call skips most of the compile. Outputs: $OUT/walk_run.tgz, $OUT/t1.tgz.
+# results/gpu_concurrent.sh runs the same two as two processes on the card at once (the T1
+# run stopped if it slows the walk by more than 1.3x); it has not yet run on a card (every
+# start of 2026-12-24 was refused). Its T1_LAYERS can add the T1 getup from the C search:
+#   T1_LAYERS="T1_Walk_ToTarget:16 T1_GetUp_Back:16:init_params=[results/t1_getup_c_search_2026-12-23/t1_getup_back.taskstarts.best.txt]"
+# (that init_params override was checked with preset=quick on the 2-core CPU, 2026-12-24).
 set -u
 end=$(( $(date +%s) + ${1:-560} ))
 here=$(cd "$(dirname "$0")/.." && pwd)
