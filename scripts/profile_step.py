@@ -1,7 +1,7 @@
 """Where the milliseconds of one batched MJX physics step go (envs.nao.profile).
 
     python scripts/profile_step.py --batch 2100 4800 --json --out profile.json
-    python scripts/profile_step.py --batch 8 --option iterations=1     # CPU, a smoke run
+    python scripts/profile_step.py --batch 8 --physics iterations=1    # CPU, a smoke run
 
 Prints per batch a table of the step's stages (kinematics, mass matrix, collision,
 constraint rows, transmission, velocity, servo + actuation + acceleration, solve,
@@ -22,20 +22,17 @@ if "xla_cpu_enable_concurrency_optimized_scheduler" not in os.environ["XLA_FLAGS
     os.environ["XLA_FLAGS"] += " --xla_cpu_enable_concurrency_optimized_scheduler=false"
 
 
-def _parse_options(items):
+def physics_options(text: str) -> dict:
+    """``--physics k=v,k=v`` (as eval_layer.py's) checked against envs.nao.BuildOptions."""
     from envs.nao.model import BuildOptions
+    from envs.tasks.build import parse_option
 
-    fields = BuildOptions.__dataclass_fields__
-    out = {}
-    for item in items:
-        key, sep, value = item.partition("=")
-        if not sep or key not in fields:
-            raise SystemExit(f"--option {item!r}: expected KEY=VALUE with KEY one of "
-                             f"{sorted(fields)}")
-        kind = type(getattr(BuildOptions(), key))
-        out[key] = value if kind is str else (value.lower() in ("1", "true")
-                                              if kind is bool else kind(value))
-    return out
+    opts = dict(parse_option(kv, "--physics") for kv in text.split(",")) if text else {}
+    unknown = sorted(set(opts) - set(BuildOptions.__dataclass_fields__))
+    if unknown:
+        raise SystemExit(f"error: --physics: unknown option(s) {unknown}; BuildOptions has "
+                         f"{sorted(BuildOptions.__dataclass_fields__)}")
+    return opts
 
 
 def main(argv=None):
@@ -43,12 +40,14 @@ def main(argv=None):
     ap.add_argument("--batch", type=int, nargs="+", default=[2100, 4800])
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--ball", action="store_true", help="with the ball (its 13 pairs)")
-    ap.add_argument("--option", action="append", default=[], metavar="KEY=VALUE",
-                    help="envs.nao.BuildOptions field, e.g. iterations=1")
+    ap.add_argument("--physics", default="", metavar="K=V,K=V",
+                    help="envs.nao.BuildOptions fields, e.g. iterations=1,floor_contacts=legs")
     ap.add_argument("--json", action="store_true", help="print JSON only")
     ap.add_argument("--out", default="", help="also write the JSON here (after every batch)")
     a = ap.parse_args(argv)
-    options = _parse_options(a.option)
+    if min(a.batch) < 1 or a.repeats < 1:
+        ap.error("--batch values and --repeats must be >= 1")
+    options = physics_options(a.physics)
     with contextlib.redirect_stdout(io.StringIO()):  # import mujoco.mjx prints
         import jax
         from mujoco import mjx

@@ -53,3 +53,15 @@ def test_profile_reports_every_stage(world, tmp_path):
     assert r["batch"] == 2 and r["substeps"] == 4
     assert r["step_ms"] > 0 and r["cycle_ms"] > 0
     json.dumps(r)  # plain numbers: the script writes it as JSON
+
+
+def test_cli_refuses_unknown_physics_options_in_one_line():
+    from scripts.profile_step import physics_options
+
+    assert physics_options("iterations=1,floor_contacts=legs") == {
+        "iterations": 1, "floor_contacts": "legs"}
+    assert physics_options("") == {}
+    with pytest.raises(SystemExit, match="unknown option.*'iterationz'"):
+        physics_options("iterationz=1")
+    with pytest.raises(SystemExit, match="key=value"):
+        physics_options("iterations")
