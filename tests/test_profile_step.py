@@ -23,7 +23,7 @@ def world():
 
 
 def test_stage_chain_equals_the_physics_step(world):
-    m, mm, states = world
+    _, mm, states = world
     d = jax.tree_util.tree_map(lambda x: x[0], states.data)
     want = jax.jit(lambda d: physics_step_mjx(mm, d, servo_rows(mm)))(d)
     got = jax.jit(lambda d: stage_step(mm, d))(d)

@@ -16,7 +16,7 @@ and metrics), whose excess over substeps x step is the harness's own cost.
 from __future__ import annotations
 
 import time
-from typing import Callable
+from collections.abc import Callable
 
 import jax
 import jax.numpy as jnp

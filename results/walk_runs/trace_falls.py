@@ -9,15 +9,18 @@ filtered step (x, y m, theta rad per phase), its torso pitch/roll estimate (rad)
 height (m) and the recorder's fallen flag. The getups are the learned GetUp_Back of
 2026-12-23 and the hand-written front, as in training.
 """
-import contextlib, io, sys
-import numpy as np, jax, jax.numpy as jnp
-with contextlib.redirect_stdout(io.StringIO()):
-    from mujoco import mjx
+import sys
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from envs.nao.sim import CSim
 from envs.tasks import common
 from envs.tasks.build import build_layer
 from envs.tasks.course import load_course
 from envs.tasks.course_cli import _jitted, _Obs
-from envs.nao.sim import CSim
+
 course = "heldout"; leg_name = sys.argv[1]; seeds = [int(s) for s in sys.argv[2].split(",")]
 files = ["results/getup_reruns_2026-12-23/GetUp_Back_Primitive/params/GetUp_Back_Primitive.txt", sys.argv[3]]
 c = load_course(course)
@@ -39,11 +42,12 @@ for seed in seeds:
         obs = sim.step(np.asarray(cmd.targets), scale=np.asarray(cmd.scale))
         rec = info["record"](_Obs(obs))
         w = ps.walk
-        rows.append(dict(t=round(float(ps.cycle) * 0.02, 2), mode=int(ps.mode), falls=int(ps.falls),
-                         step=[round(float(x), 3) for x in np.asarray(w.step)],
-                         imu=[round(float(x), 3) for x in np.asarray(w.imu)],
-                         z=round(float(obs.torso_pos[0][2] if np.ndim(obs.torso_pos) > 1 else obs.torso_pos[2]), 3),
-                         fallen=bool(rec["fallen"])))
+        z = obs.torso_pos[0][2] if np.ndim(obs.torso_pos) > 1 else obs.torso_pos[2]
+        rows.append({"t": round(float(ps.cycle) * 0.02, 2), "mode": int(ps.mode),
+                     "falls": int(ps.falls),
+                     "step": [round(float(x), 3) for x in np.asarray(w.step)],
+                     "imu": [round(float(x), 3) for x in np.asarray(w.imu)],
+                     "z": round(float(z), 3), "fallen": bool(rec["fallen"])})
     first = next((r for r in rows if r["falls"] > 0 or r["fallen"]), None)
     print("seed", seed, "first fall at", first and first["t"])
     if first:
