@@ -62,7 +62,7 @@ open(sys.argv[1], "a").write("keep" if ok else "stop")
 EOF
   if [ "$(tail -c 4 "$report")" = stop ]; then
     echo " -> the T1 run stops (SIGTERM)" | tee -a "$report"
-    pkill -TERM -f "scripts/train.py curriculum=t1"
+    pkill -TERM -f "^python3 scripts/train.py curriculum=t1"  # python only: not timeout or time
   else
     echo " -> both go on" | tee -a "$report"
   fi
