@@ -203,18 +203,24 @@ def write_video(path, frames, fps):
                 w.append_data(f)
 
 
-def walk_set_params(body_type: int, set_name: str = "default", path=None, tie="auto"):
+def walk_set_params(body_type: int, set_name: str = "default", path=None, tie="auto",
+                    ratio: float = 1.0):
     """The WalkParams of walk set ``set_name`` with a parameter file's values over it.
 
     The file may use the release's names (``utwalk_phase_length``), plain names, or a run's
     registry names (``walk_goto.phase_length``: only the block of ``set_name`` is read).
     ``tie``: ``"on"`` sets max_step_size_y to max_step_size_x (as the walk tasks learn it),
-    ``"auto"`` does so when the file gave a registry walk block. An unknown walk parameter
+    ``"auto"`` does so when the file gave a registry walk block; tied, max_step_size_y is
+    ``ratio`` times max_step_size_x (a walk task's ``step_y_ratio``). An unknown walk parameter
     is a ``ValueError`` naming the closest; an unreadable file a ``ParamError``."""
     import difflib
+    import math
 
     from envs import walk
     from envs.tasks.blocks import WALK_BLOCKS
+
+    if not (math.isfinite(ratio) and 0 < ratio <= 2):
+        raise ValueError(f"step_y_ratio must be a number in (0, 2], got {ratio!r}")
 
     d = walk.walk_param_dict(body_type, set_name)
     from_registry = False
@@ -235,7 +241,7 @@ def walk_set_params(body_type: int, set_name: str = "default", path=None, tie="a
                                  + (f" (closest: {', '.join(close)})" if close else ""))
             d[k] = v
     if tie == "on" or (tie == "auto" and from_registry):
-        d["max_step_size_y"] = d["max_step_size_x"]
+        d["max_step_size_y"] = d["max_step_size_x"] * ratio
     return walk.WalkParams.from_dict(d)
 
 
@@ -255,6 +261,9 @@ def main(argv=None) -> int:
     ap.add_argument("--tie-step-xy", choices=("auto", "on", "off"), default="auto",
                     help="max_step_size_y = max_step_size_x, as the walk tasks learn it "
                     "(auto: on when --params gave a registry walk block)")
+    ap.add_argument("--step-y-ratio", type=float, default=1.0,
+                    help="tied, max_step_size_y = RATIO * max_step_size_x (the walk task's "
+                    "step_y_ratio; 1 is Appendix A's tie)")
     ap.add_argument("--json", action="store_true", help="print one JSON object")
     ap.add_argument("--video", default=None, help="write a clip (.mp4 or .gif)")
     ap.add_argument("--fps", type=int, default=25)
@@ -267,7 +276,8 @@ def main(argv=None) -> int:
     from oll.params import ParamError
 
     try:
-        params = walk_set_params(args.body_type, args.set, args.params, args.tie_step_xy)
+        params = walk_set_params(args.body_type, args.set, args.params, args.tie_step_xy,
+                                 args.step_y_ratio)
     except (ValueError, ParamError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2

@@ -155,6 +155,21 @@ def test_walk_set_ties_step_y_to_x_and_keeps_toe_terms():
     assert np.allclose(v[27:], base[27:])  # type 4's toe terms stay hand-tuned
     p = walking.walk_set(theta, None, W.walk_defaults(0, "sprint"), tie=False)
     assert np.allclose(np.asarray(p.to_vector(27)), W.walk_defaults(0, "sprint"))
+    p = walking.walk_set(theta, slice(5, 32), base, tie=True, ratio=0.5)
+    v = np.asarray(p.to_vector(33))
+    assert v[1] == 6.0 and v[2] == 3.0  # y = ratio * x, still one learned value
+
+
+def test_walk_cli_sets_honour_the_step_y_ratio(tmp_path):
+    from envs.walk_cli import walk_set_params
+
+    f = tmp_path / "p.txt"
+    f.write_text("walk_goto.max_step_size_x\t80.0\n")
+    assert walk_set_params(0, "default", str(f)).max_step_size_y == 80.0  # auto: tied
+    p = walk_set_params(0, "default", str(f), ratio=0.75)
+    assert float(p.max_step_size_y) == 60.0 and float(p.max_step_size_x) == 80.0
+    with pytest.raises(ValueError, match="step_y_ratio"):
+        walk_set_params(0, "default", str(f), ratio=0.0)
 
 
 def test_walk_task_configs_are_checked(tiny):
@@ -169,6 +184,9 @@ def test_walk_task_configs_are_checked(tiny):
         tasks.configure("walk_goto_target", course="/nonexistent/course.json")
     with pytest.raises(ValueError, match="settle"):
         tasks.configure("walk_goto_target", settle=-1.0)
+    for bad in (0.0, -0.5, 3.0, float("nan"), "0.7"):
+        with pytest.raises(ValueError, match="step_y_ratio"):
+            tasks.configure("walk_goto_target", step_y_ratio=bad)
 
 
 def test_c_replay_cli_walks_a_course_and_rejects_bad_files(tiny, tmp_path, capsys):
@@ -180,6 +198,8 @@ def test_c_replay_cli_walks_a_course_and_rejects_bad_files(tiny, tmp_path, capsy
         assert k in out
     assert out["falls"] == 0 and out["score"] > 0.3 and out["seconds"] == 4.0
     assert [l["leg"] for l in out["legs"]] == ["fwd", "side"]
+    assert course_cli.main(["--course", tiny, "--option", "step_y_ratio=5"]) == 2
+    assert "step_y_ratio must be a number in (0, 2]" in capsys.readouterr().err
     bad = tmp_path / "bad.json"
     bad.write_text(json.dumps({"segments": [{"kind": "walk", "seconds": 1}]}))
     r = subprocess.run([sys.executable, "scripts/evaluate.py", "course", "--course", str(bad)],

@@ -83,8 +83,10 @@ def _jitted(policy):
 
 def evaluate_course(course: str, layer: str = "Walk_GoToTarget", param_files=(),
                     body_type: int = 0, seed=None, video=None, fps: int = 25,
-                    curriculum: str = "configs/curriculum/oll2014.yaml") -> dict:
-    """Walk every leg of ``course`` in MuJoCo C; per-leg and total metrics."""
+                    curriculum: str = "configs/curriculum/oll2014.yaml",
+                    task_options: dict | None = None) -> dict:
+    """Walk every leg of ``course`` in MuJoCo C; per-leg and total metrics. ``task_options``
+    go over the layer's own (``step_y_ratio=0.77``), as ``scripts/eval_layer.py --option``."""
     import jax
     import numpy as np
 
@@ -94,7 +96,8 @@ def evaluate_course(course: str, layer: str = "Walk_GoToTarget", param_files=(),
 
     c = load_course(course)  # a bad course file fails here, before any build
     cur, lay, options, task = build_layer(curriculum, layer, body_type=body_type,
-                                          task_options={"course": course},
+                                          task_options={**(task_options or {}),
+                                                        "course": course},
                                           scenarios=len(c.legs))
     if "make_agent" not in task.info:
         raise SystemExit(f"error: layer {layer!r} (task {lay.task!r}) is not a walk-course task")
@@ -138,16 +141,21 @@ def main(argv=None) -> int:
     ap.add_argument("--body-type", type=int, default=0, choices=range(5))
     ap.add_argument("--seed", type=int, default=None, help="draw the task's start noise")
     ap.add_argument("--curriculum", default="configs/curriculum/oll2014.yaml")
+    ap.add_argument("--option", action="append", default=[], metavar="KEY=VALUE",
+                    help="a task option over the layer's own, e.g. step_y_ratio=0.77 "
+                    "(repeatable)")
     ap.add_argument("--video", default=None, help="write a clip of every leg (.mp4 or .gif)")
     ap.add_argument("--json", action="store_true")
     a = ap.parse_args(argv)
-    from envs.tasks.course import CourseError
+    from envs.tasks.build import parse_option
+
+    extra = dict(parse_option(kv, "--option") for kv in a.option)
 
     try:
         with contextlib.redirect_stdout(io.StringIO()):
             out = evaluate_course(a.course, a.layer, a.params, a.body_type, a.seed, a.video,
-                                  curriculum=a.curriculum)
-    except CourseError as e:
+                                  curriculum=a.curriculum, task_options=extra)
+    except ValueError as e:  # a bad course file (CourseError) or task option
         print(f"error: {e}", file=sys.stderr)
         return 2
     print_result(out, a.json)

@@ -17,7 +17,8 @@ Per cycle (``walk_agent``):
 
 Walk sets are built from the parameter vector: a registry block of the 27 walk parameters
 over the body type's hand-tuned set (type 4 keeps its toe terms); with ``tie_step_xy``
-(Appendix A, H2,1) ``max_step_size_y`` takes ``max_step_size_x``'s value.
+(Appendix A, H2,1: one learned value for both limits) ``max_step_size_y`` takes
+``step_y_ratio`` times ``max_step_size_x``'s value (1, Appendix A's tie, by default).
 """
 from __future__ import annotations
 
@@ -74,20 +75,21 @@ class AgentConfig:
     still_rate: float = 0.5  # rad/s: a getup starts once the torso turns slower ...
     max_wait: float = 1.0  # s: ... or this long after the fall was detected
     recover: float = 0.3  # s: held in the getup's final pose before walking on
-    tie_step_xy: bool = True
     goto: B.GotoConfig = B.GotoConfig()
 
 
-def walk_set(theta, block_slice, base: np.ndarray, tie: bool) -> W.WalkParams:
+def walk_set(theta, block_slice, base: np.ndarray, tie: bool,
+             ratio: float = 1.0) -> W.WalkParams:
     """A walk set: ``theta[block_slice]`` (27 values, Table B.6 order) over ``base`` (the
-    body type's full hand-tuned set, 27 or 33 values)."""
+    body type's full hand-tuned set, 27 or 33 values); with ``tie``, max_step_size_y =
+    ``ratio`` * max_step_size_x."""
     v = jnp.asarray(base, jnp.float32)
     if block_slice is not None:
         v = v.at[:len(W.WALK_PARAM_NAMES)].set(theta[block_slice])
     if tie:
         i, j = W.ALL_PARAM_NAMES.index("max_step_size_x"), W.ALL_PARAM_NAMES.index(
             "max_step_size_y")
-        v = v.at[j].set(v[i])
+        v = v.at[j].set(v[i] * ratio)
     return W.WalkParams.from_vector(v)
 
 
@@ -304,7 +306,10 @@ class WalkTaskConfig(RobotTaskConfig):
     sets: dict = dataclasses.field(default_factory=lambda: {
         "default": "walk_goto", "sprint": "walk_goto", "positioning": "", "approach": ""})
     getups: tuple[str, str] = ("getup_front", "getup_back")  # registry blocks
-    tie_step_xy: bool = True  # max_step_size_y = max_step_size_x (Appendix A, H2,1)
+    tie_step_xy: bool = True  # max_step_size_y tied to max_step_size_x (Appendix A, H2,1)
+    # the tie's y/x ratio: 1 is Appendix A's (y = x); the hand-tuned type-0 set has 0.770079
+    # (77.0079 / 100 mm), which keeps learned sideways steps in its envelope (docs/results.md)
+    step_y_ratio: float = 1.0
     settle: float = 0.5  # s standing before the task starts
     heading_noise_deg: float = 180.0  # start heading, uniform +-
     xy_noise: float = 0.1  # m, start position, uniform +-
@@ -325,6 +330,9 @@ class WalkTaskConfig(RobotTaskConfig):
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
                 raise ValueError(f"{name} must be a finite number >= 0, got {v!r}")
+        r = self.step_y_ratio
+        if not (isinstance(r, (int, float)) and math.isfinite(r) and 0 < r <= 2):
+            raise ValueError(f"step_y_ratio must be a number in (0, 2], got {r!r}")
         return dataclasses.replace(super().resolve(), sets=sets)
 
     def blocks(self) -> dict:
@@ -362,11 +370,11 @@ class WalkParts:
             if sl.stop - sl.start != sk.n_params:
                 raise ValueError(f"getups: block {b!r} has {sl.stop - sl.start} parameters, "
                                  f"skill {sk.name!r} {sk.n_params}")
-        self.tie = cfg.tie_step_xy
+        self.tie, self.ratio = cfg.tie_step_xy, float(cfg.step_y_ratio)
         self.stand = jnp.asarray(stand_pose(self.eng, W.load_walk_params(bt)), jnp.float32)
         self.settle = round(cfg.settle / CYCLE)
         self.policy = make_walk_agent(self.eng, AgentConfig(cfg.still_rate, cfg.max_wait,
-                                                            cfg.recover, cfg.tie_step_xy))
+                                                            cfg.recover))
         self.n_sub = substeps(self.mx)
         self.d0 = mjx.make_data(self.mx)
         L = layout(self.m)
@@ -376,7 +384,8 @@ class WalkParts:
         self.xy_noise = cfg.xy_noise
 
     def sets(self, theta) -> W.WalkParams:
-        return stack_sets([walk_set(theta, sl, base, self.tie) for sl, base in self.sources])
+        return stack_sets([walk_set(theta, sl, base, self.tie, self.ratio)
+                           for sl, base in self.sources])
 
     def getups(self, theta, q0):
         thetas = tuple(theta[sl] for sl in self.g_slices)

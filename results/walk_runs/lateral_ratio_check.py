@@ -3,9 +3,9 @@
     python results/walk_runs/lateral_ratio_check.py RATIO WALK_PARAMS c|mjx
 
 Walk_GoToTarget ties max_step_size_y to max_step_size_x (Appendix A, H2,1: one learned
-value). This record replaces, for its own process only, the tie y = x by y = RATIO * x
-(the hand-tuned type-0 set has 77.0079 / 100 = 0.770079) and measures the learned set with
-the task's own measurement code:
+value). This record measures the learned set with the tie at y = RATIO * x (the task option
+``step_y_ratio``; the hand-tuned type-0 set has 77.0079 / 100 = 0.770079) with the task's
+own measurement code:
 - ``c``: MuJoCo C (envs.tasks.course_cli.evaluate_course, as scripts/evaluate.py course):
   forward10, the training course and the held-out course noise-free, then the held-out
   course with start-noise seeds 4-11;
@@ -17,43 +17,22 @@ import json
 import runpy
 import sys
 
-import jax.numpy as jnp
-
-from envs import walk as W
-from envs.tasks import walking
-
 GETUP = "results/getup_reruns_2026-12-23/GetUp_Back_Primitive/params/GetUp_Back_Primitive.txt"
-
-
-def tie_at_ratio(ratio: float):
-    """walking.walk_set with the tie y = ratio * x instead of y = x."""
-    original = walking.walk_set
-    i = W.ALL_PARAM_NAMES.index("max_step_size_x")
-    j = W.ALL_PARAM_NAMES.index("max_step_size_y")
-
-    def walk_set(theta, block_slice, base, tie):
-        if not tie:
-            return original(theta, block_slice, base, tie)
-        v = jnp.asarray(base, jnp.float32)
-        if block_slice is not None:
-            v = v.at[:len(W.WALK_PARAM_NAMES)].set(theta[block_slice])
-        return W.WalkParams.from_vector(v.at[j].set(v[i] * ratio))
-
-    return walk_set
 
 
 def main():
     ratio, params, where = float(sys.argv[1]), sys.argv[2], sys.argv[3]
-    walking.walk_set = tie_at_ratio(ratio)  # looked up at call time by the task
     files = [GETUP, params]
     if where == "mjx":
         sys.argv = ["eval_layer.py", "--layer", "Walk_GoToTarget", "--option", "course=heldout",
+                    "--option", f"step_y_ratio={ratio}",
                     "--scenarios", "24", "--seed", "7", "--params", *files, "--json"]
         runpy.run_path("scripts/eval_layer.py", run_name="__main__")
         return
     from envs.tasks.course_cli import evaluate_course
 
     out = {"ratio": ratio, "params": files}
+    opt = {"step_y_ratio": ratio}
 
     def brief(r):
         return {"score": r["score"], "falls": r["falls"], "targets_reached": r["targets_reached"],
@@ -61,8 +40,10 @@ def main():
                 "fell_on": [leg["leg"] for leg in r["legs"] if leg["falls"] > 0]}
 
     for course in ("forward10", "gototarget", "heldout"):
-        out[course] = brief(evaluate_course(course, "Walk_GoToTarget", files))
-    out["heldout_by_seed"] = {s: brief(evaluate_course("heldout", "Walk_GoToTarget", files, seed=s))
+        out[course] = brief(evaluate_course(course, "Walk_GoToTarget", files,
+                                            task_options=opt))
+    out["heldout_by_seed"] = {s: brief(evaluate_course("heldout", "Walk_GoToTarget", files,
+                                                       seed=s, task_options=opt))
                               for s in range(4, 12)}
     print(json.dumps(out))
 
