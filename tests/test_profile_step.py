@@ -42,6 +42,7 @@ def test_standing_states_differ_only_in_hinge_velocities(world):
         standing_states(m, mjx.put_model(m), 0)
 
 
+@pytest.mark.slow  # compiles every stage on its own (about 2 min on 2 cores)
 def test_profile_reports_every_stage(world, tmp_path):
     _, mm, states = world
     with pytest.raises(ValueError, match="repeats"):
