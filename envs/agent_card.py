@@ -74,14 +74,14 @@ def _skill_param_file(merged, skill, block, body_type) -> list:
     return [path]
 
 
-def walk_section(merged, body_type, quick):
+def walk_section(merged, body_type, quick, step_y_ratio=1.0):
     from envs.walk_cli import WalkSim, run_walk, walk_set_params
 
     sim, out = WalkSim(body_type), {}
     sets = {"goto": "default"} if quick else WALK_SETS
     commands = {"forward": WALK_COMMANDS["forward"]} if quick else WALK_COMMANDS
     for label, set_name in sets.items():
-        params = walk_set_params(body_type, set_name, merged)
+        params = walk_set_params(body_type, set_name, merged, ratio=step_y_ratio)
         row = {}
         for cmd_name, cmd in commands.items():
             with contextlib.redirect_stdout(io.StringIO()):
@@ -95,13 +95,14 @@ def walk_section(merged, body_type, quick):
     return out
 
 
-def course_section(merged, body_type, quick):
+def course_section(merged, body_type, quick, step_y_ratio=1.0):
     from envs.tasks.course_cli import evaluate_course
 
     out = {}
     for layer in ("Walk_GoToTarget",) if quick else ("Walk_GoToTarget", "Walk_Sprint"):
         r = evaluate_course("forward10" if quick else "heldout", layer,
-                            [merged] if merged else [], body_type)
+                            [merged] if merged else [], body_type,
+                            task_options={"step_y_ratio": step_y_ratio})
         out[layer] = {k: r[k] for k in ("course", "score", "falls", "targets_reached",
                                         "targets", "mean_speed")}
     return out
@@ -156,14 +157,17 @@ def kickoff_section(merged, body_type):
 
 
 def agent_card(param_files=(), body_type: int = 0, quick: bool = False,
-               approach_scenarios: int = 8) -> dict:
-    """The card (see the module docstring) of ``param_files`` over the defaults."""
+               approach_scenarios: int = 8, step_y_ratio: float = 1.0) -> dict:
+    """The card (see the module docstring) of ``param_files`` over the defaults.
+    ``step_y_ratio``: the walk tasks' tie of the sideways to the forward step limit, as the
+    walk layers were trained (1, Appendix A's, unless their task options set it)."""
     t0 = time.perf_counter()
     merged = _merged_param_file(list(param_files))
     try:
         card = {"params": list(param_files), "body_type": body_type, "quick": quick,
-                "walk": walk_section(merged, body_type, quick),
-                "course": course_section(merged, body_type, quick),
+                "step_y_ratio": step_y_ratio,
+                "walk": walk_section(merged, body_type, quick, step_y_ratio),
+                "course": course_section(merged, body_type, quick, step_y_ratio),
                 "getup": getup_section(merged, body_type, quick),
                 "kick": kick_section(merged, body_type, quick, approach_scenarios)}
         if not quick:
@@ -179,7 +183,9 @@ def card_markdown(card: dict, title: str = "Agent card") -> str:
     """The card as markdown tables, one per behaviour."""
     source = ", ".join(card["params"]) or "hand-written defaults"
     quick = " (quick)" if card["quick"] else ""
-    header = (f"Parameters: {source}; body type {card['body_type']}; MuJoCo C{quick}; "
+    ratio = card.get("step_y_ratio", 1.0)
+    tie = f"; walk tie y = {ratio:g} x" if ratio != 1.0 else ""
+    header = (f"Parameters: {source}; body type {card['body_type']}{tie}; MuJoCo C{quick}; "
               f"{card['wall_seconds']} s.\n")
     lines = [f"# {title}\n", header]
     cmds = list(next(iter(card["walk"].values())))
@@ -283,5 +289,11 @@ def write_run_card(curriculum, run_dir: str, quick: bool = True,
     if len(body_types) != 1:
         raise ValueError(f"{run_dir}: the layers train body types {sorted(body_types)}; "
                          "an agent card is of one robot")
-    card = agent_card(run_param_files(run_dir), body_types.pop(), quick)
+    ratios = {float(layer.task_options.get("step_y_ratio", 1.0))
+              for layer in curriculum.layers.values() if layer.task.startswith("walk_")}
+    if len(ratios) > 1:
+        raise ValueError(f"{run_dir}: the walk layers train step_y_ratio {sorted(ratios)}; "
+                         "an agent card measures the walk with one")
+    card = agent_card(run_param_files(run_dir), body_types.pop(), quick,
+                      step_y_ratio=ratios.pop() if ratios else 1.0)
     return write_card(card, run_dir)

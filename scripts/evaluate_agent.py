@@ -25,6 +25,9 @@ def main(argv=None) -> int:
     p.add_argument("--body-type", type=int, default=0, choices=range(5))
     p.add_argument("--quick", action="store_true")
     p.add_argument("--approach-scenarios", type=int, default=8)
+    p.add_argument("--step-y-ratio", type=float, default=1.0,
+                   help="the walk layers' task option step_y_ratio (tied sideways step limit "
+                   "= RATIO x forward; 1 is Appendix A's tie)")
     p.add_argument("--out", help="folder for agent_card.json/.md (default: the run folder)")
     p.add_argument("--json", action="store_true")
     a = p.parse_args(argv)
@@ -46,7 +49,9 @@ def main(argv=None) -> int:
             read_param_lines(f)
     except ParamError as e:
         raise SystemExit(f"error: {e}") from None
-    card = agent_card(files, a.body_type, a.quick, a.approach_scenarios)
+    if not (0 < a.step_y_ratio <= 2):
+        raise SystemExit(f"error: --step-y-ratio must be in (0, 2], got {a.step_y_ratio}")
+    card = agent_card(files, a.body_type, a.quick, a.approach_scenarios, a.step_y_ratio)
     out = a.out or a.run_dir
     if out:
         write_card(card, out)

@@ -54,8 +54,8 @@ def test_a_finished_run_of_the_robots_tasks_gets_its_card(tmp_path, monkeypatch)
 
     calls = []
 
-    def fake_card(files, body_type, quick):
-        calls.append((files, body_type, quick))
+    def fake_card(files, body_type, quick, step_y_ratio=1.0):
+        calls.append((files, body_type, quick) + ((step_y_ratio,) if step_y_ratio != 1 else ()))
         return {"params": files, "quick": quick}
 
     monkeypatch.setattr(AC, "agent_card", fake_card)
@@ -77,3 +77,16 @@ def test_a_finished_run_of_the_robots_tasks_gets_its_card(tmp_path, monkeypatch)
     assert write_cards(robot, str(tmp_path), "quick", overwrite=False) == []
     assert len(write_cards(robot, str(tmp_path), "full", overwrite=False)) == 2
     assert calls[-1][2] is False
+    # the walk layers' step_y_ratio reaches the card's walk measurements; two differ: refused
+    walk = {"name": "walk", "layer_defaults": {"population": 4, "scenarios": 1},
+            "blocks": {"walk_goto": {"size": 27}, "walk_sprint": {"size": 27}},
+            "layers": [{"name": n, "id": f"L{i}", "task": "walk_goto_target",
+                        "open": [b], "generations": 1,
+                        "task_options": {"step_y_ratio": 0.77}}
+                       for i, (n, b) in enumerate((("W", "walk_goto"), ("V", "walk_sprint")))]}
+    blocks = provided_blocks(["walk_goto", "walk_sprint"], body_type=0)
+    write_cards(Curriculum.from_dict(walk, blocks=blocks), str(tmp_path), "quick")
+    assert calls[-1][1:] == (0, True, 0.77)
+    walk["layers"][1]["task_options"]["step_y_ratio"] = 1.0
+    with pytest.raises(ValueError, match="step_y_ratio"):
+        write_cards(Curriculum.from_dict(walk, blocks=blocks), str(tmp_path), "quick")
