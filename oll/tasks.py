@@ -317,11 +317,18 @@ def resolved_config(task_id: str, **options) -> dict:
     """The task's resolved config as a flat, JSON-able dict (defaults included; nested
     mappings flattened to dotted keys such as ``physics.iterations``), cheap: nothing is
     built. For a checkpoint identity: a changed default shows as a changed key. A plain
-    factory task (no declaration) gives its explicit options only."""
+    factory task (no declaration) gives its explicit options only.
+
+    A config class may name options added after runs were recorded without them in a
+    ``LEGACY_OPTIONS`` class attribute ({option: the value that reproduces the behaviour
+    from before it existed}); such an option enters only where it differs from that value,
+    so those runs still resume, and a run that set it resumes only with it set."""
     _lookup(task_id)
     if task_id in _DECLS:
         cfg = configure(task_id, **options)
-        tree = {f.name: getattr(cfg, f.name) for f in dataclasses.fields(cfg)}
+        legacy = getattr(type(cfg), "LEGACY_OPTIONS", {})
+        tree = {f.name: getattr(cfg, f.name) for f in dataclasses.fields(cfg)
+                if not (f.name in legacy and getattr(cfg, f.name) == legacy[f.name])}
     else:
         _bind(task_id, None, options)
         tree = dict(options)

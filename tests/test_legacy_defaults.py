@@ -50,3 +50,46 @@ def test_nao_sole_spheres_is_legacy_false():
     assert tasks.with_legacy_defaults(old)["defaults"]["envs.physics"] == \
         {"timestep": 0.005, "sole_spheres": False}
     assert tasks.with_legacy_defaults({"seed": 0}) == {"seed": 0}
+
+
+def _declare_sub(monkeypatch, config):
+    """``legacy_sub``: the synthetic sub-task behind a declaration whose config is
+    ``config`` (its fields other than block/target_seed change nothing)."""
+    def build(curriculum, layer, cfg):
+        return tasks._FACTORIES["synthetic_sub"](curriculum, layer, block=cfg.block,
+                                                 target_seed=cfg.target_seed)
+
+    monkeypatch.setitem(tasks._DECLS, "legacy_sub", tasks.TaskDecl("legacy_sub", config, build))
+
+
+def test_a_task_option_added_later_resumes_runs_recorded_without_it(tmp_path, monkeypatch):
+    """A task config's ``LEGACY_OPTIONS`` (envs' walk tasks: ``step_y_ratio`` 1): a run
+    recorded before the option existed resumes at that value and is refused at another."""
+    import dataclasses
+    import typing
+
+    @dataclasses.dataclass(frozen=True)
+    class Before:
+        block: str = "a"
+        target_seed: int = 1
+
+    @dataclasses.dataclass(frozen=True)
+    class After(Before):
+        new: float = 1.0
+        LEGACY_OPTIONS: typing.ClassVar[dict] = {"new": 1.0}
+
+    cur = small_curriculum()
+    spec = dict(cur.spec)
+    spec["layers"] = [dict(spec["layers"][0], task="legacy_sub")]
+    cur = type(cur).from_dict(spec)
+    _declare_sub(monkeypatch, Before())
+    run(cur, tmp_path / "part", stop_after_generations=8)
+    _declare_sub(monkeypatch, After())
+    full = run(cur, tmp_path / "full")
+    part = run(cur, tmp_path / "part")  # run.json and the checkpoint both accept it
+    assert part.completed == full.completed == ["Sub_A"]
+    assert np.array_equal(part.theta, full.theta)
+    spec["layers"][0]["task_options"] = dict(spec["layers"][0]["task_options"], new=0.5)
+    with pytest.raises(CheckpointError, match="new"):
+        run(type(cur).from_dict(spec), tmp_path / "part")
+    assert "step_y_ratio" not in tasks.resolved_config("walk_goto_target")

@@ -184,6 +184,11 @@ def test_walk_task_configs_are_checked(tiny):
         tasks.configure("walk_goto_target", course="/nonexistent/course.json")
     with pytest.raises(ValueError, match="settle"):
         tasks.configure("walk_goto_target", settle=-1.0)
+    # an option added after runs were recorded: absent from the identity at its old value
+    for task in ("walk_goto_target", "walk_sprint", "walk_approach_to_kick",
+                 "getup_front_behavior"):
+        assert "step_y_ratio" not in tasks.resolved_config(task)
+    assert tasks.resolved_config("walk_goto_target", step_y_ratio=0.77)["step_y_ratio"] == 0.77
     for bad in (0.0, -0.5, 3.0, float("nan"), "0.7"):
         with pytest.raises(ValueError, match="step_y_ratio"):
             tasks.configure("walk_goto_target", step_y_ratio=bad)

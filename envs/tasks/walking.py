@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import typing
 
 import jax
 import jax.numpy as jnp
@@ -310,6 +311,8 @@ class WalkTaskConfig(RobotTaskConfig):
     # the tie's y/x ratio: 1 is Appendix A's (y = x); the hand-tuned type-0 set has 0.770079
     # (77.0079 / 100 mm), which keeps learned sideways steps in its envelope (docs/results.md)
     step_y_ratio: float = 1.0
+    # options added after runs were recorded: absent from a run's identity at these values
+    LEGACY_OPTIONS: typing.ClassVar[dict] = {"step_y_ratio": 1.0}
     settle: float = 0.5  # s standing before the task starts
     heading_noise_deg: float = 180.0  # start heading, uniform +-
     xy_noise: float = 0.1  # m, start position, uniform +-
