@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
-# The GPU work still open after 2026-12-23, in priority order, for one device call:
+# The GPU work still open after 2026-12-24, in priority order, for one device call (the
+# bench rows and the step profile ran on 2026-12-24: results/gpu_bench_2026-12-24/):
 #   bash results/gpu_next.sh SECONDS        (carry .whl, runs/walk, runs/t1)
-# 1. Walk_GoToTarget generations 201-300, then Walk_Sprint (issue 16):
+# 1. Walk_GoToTarget generations 201-300, then Walk_Sprint (issue 16; the 2026-12-24 call
+#    for it was refused by the run-identity check after step_y_ratio was added; fixed in
+#    d7fd11e, and the resume of runs/walk checked on the CPU):
 #    results/walk_runs/gpu_walk.sh in runs/walk (set up once from the committed run:
 #    cp -r results/walk_runs/goto_h200_2026-12-23/walk runs/walk).
 # 2. With the time left, T1_Walk_ToTarget generations 31-150 (issue 20):
