@@ -702,6 +702,18 @@ BOUNDS = {
 }
 
 
+def check_step_y_ratio(ratio) -> float:
+    """``ratio`` of the walk tasks' tie max_step_size_y = ratio * max_step_size_x (their
+    ``step_y_ratio``; 1 is Appendix A's tie), checked: a finite number in (0, 2], else a
+    ``ValueError`` naming it."""
+    import math
+
+    if isinstance(ratio, bool) or not (isinstance(ratio, (int, float)) and math.isfinite(ratio)
+                                       and 0 < ratio <= 2):
+        raise ValueError(f"step_y_ratio must be a number in (0, 2], got {ratio!r}")
+    return float(ratio)
+
+
 def walk_defaults(body_type: int, which: str = "default") -> np.ndarray:
     """Hand-tuned values (release units) in ``param_names(body_type)`` order."""
     d = walk_param_dict(body_type, which)

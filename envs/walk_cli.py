@@ -214,14 +214,11 @@ def walk_set_params(body_type: int, set_name: str = "default", path=None, tie="a
     ``ratio`` times max_step_size_x (a walk task's ``step_y_ratio``). An unknown walk parameter
     is a ``ValueError`` naming the closest; an unreadable file a ``ParamError``."""
     import difflib
-    import math
 
     from envs import walk
     from envs.tasks.blocks import WALK_BLOCKS
 
-    if not (math.isfinite(ratio) and 0 < ratio <= 2):
-        raise ValueError(f"step_y_ratio must be a number in (0, 2], got {ratio!r}")
-
+    ratio = walk.check_step_y_ratio(ratio)
     d = walk.walk_param_dict(body_type, set_name)
     from_registry = False
     if path:

@@ -49,8 +49,12 @@ def main(argv=None) -> int:
             read_param_lines(f)
     except ParamError as e:
         raise SystemExit(f"error: {e}") from None
-    if not (0 < a.step_y_ratio <= 2):
-        raise SystemExit(f"error: --step-y-ratio must be in (0, 2], got {a.step_y_ratio}")
+    from envs.walk import check_step_y_ratio
+
+    try:
+        check_step_y_ratio(a.step_y_ratio)
+    except ValueError as e:
+        raise SystemExit(f"error: --step-y-ratio: {e}") from None
     card = agent_card(files, a.body_type, a.quick, a.approach_scenarios, a.step_y_ratio)
     out = a.out or a.run_dir
     if out:

@@ -42,6 +42,8 @@ def test_bad_invocations_fail_in_one_line(tmp_path):
     bad.write_text("walk_goto.phase_length nan\n")
     r = _run("--params", str(bad))
     assert r.returncode != 0 and "bad.txt" in r.stderr.strip().splitlines()[-1]
+    r = _run("--defaults", "--step-y-ratio", "0")
+    assert r.returncode != 0 and "step_y_ratio must be a number in (0, 2]" in r.stderr
 
 
 def test_a_finished_run_of_the_robots_tasks_gets_its_card(tmp_path, monkeypatch):

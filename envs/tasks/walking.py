@@ -333,9 +333,7 @@ class WalkTaskConfig(RobotTaskConfig):
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
                 raise ValueError(f"{name} must be a finite number >= 0, got {v!r}")
-        r = self.step_y_ratio
-        if not (isinstance(r, (int, float)) and math.isfinite(r) and 0 < r <= 2):
-            raise ValueError(f"step_y_ratio must be a number in (0, 2], got {r!r}")
+        W.check_step_y_ratio(self.step_y_ratio)
         return dataclasses.replace(super().resolve(), sets=sets)
 
     def blocks(self) -> dict:
