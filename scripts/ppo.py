@@ -46,14 +46,13 @@ def main(argv=None):
         import jax
     from envs.ppo import train as T
     from envs.ppo.env import NaoSprintEnv, SprintEnvConfig
-    from envs.tasks.build import parse_option
+    from envs.tasks.build import parse_option, parse_physics
 
     try:
         cfg = T.with_overrides(T.PPOConfig(), a.set, "--set")
         ecfg = T.with_overrides(SprintEnvConfig(), a.env, "--env")
         if a.physics:
-            ecfg = dataclasses.replace(ecfg, physics=dict(
-                parse_option(kv, "--physics") for kv in a.physics.split(",")))
+            ecfg = dataclasses.replace(ecfg, physics=parse_physics(a.physics))
         budget = T.cma_budget(a.curriculum, a.layer) if a.cma_budget else None
         steps = budget["world_cycles"] if budget else a.timesteps
         if steps is not None:

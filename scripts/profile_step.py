@@ -25,9 +25,9 @@ if "xla_cpu_enable_concurrency_optimized_scheduler" not in os.environ["XLA_FLAGS
 def physics_options(text: str) -> dict:
     """``--physics k=v,k=v`` (as eval_layer.py's) checked against envs.nao.BuildOptions."""
     from envs.nao.model import BuildOptions
-    from envs.tasks.build import parse_option
+    from envs.tasks.build import parse_physics
 
-    opts = dict(parse_option(kv, "--physics") for kv in text.split(",")) if text else {}
+    opts = parse_physics(text)
     unknown = sorted(set(opts) - set(BuildOptions.__dataclass_fields__))
     if unknown:
         raise SystemExit(f"error: --physics: unknown option(s) {unknown}; BuildOptions has "

@@ -33,10 +33,15 @@ def build_layer(curriculum_path: str, layer_name: str, physics: str = "",
     if body_type is not None:
         options["body_type"] = body_type
     if physics:
-        options["physics"] = dict(parse_option(kv, "--physics") for kv in physics.split(","))
+        options["physics"] = parse_physics(physics)
     with contextlib.redirect_stdout(io.StringIO()):  # "Failed to import warp"
         task = tasks.make(layer.task, cur, layer, **options)
     return cur, layer, options, task
+
+
+def parse_physics(text: str, flag: str = "--physics") -> dict:
+    """``key=value,key=value`` (``iterations=1,floor_contacts=legs``) as a dict; "" is {}."""
+    return dict(parse_option(kv, flag) for kv in text.split(",")) if text else {}
 
 
 def parse_option(kv: str, flag: str = "--physics"):
