@@ -33,8 +33,9 @@ TOTALS = ("score", "falls", "targets_reached", "targets", "seconds", "distance_t
 
 
 def replay_leg(task, m, theta, leg: int, pose, frames=None, renderer=None, camera=None,
-               every: int = 2) -> dict:
-    """One leg in MuJoCo C with the task's agent; returns its metrics."""
+               every: int = 2, on_cycle=None) -> dict:
+    """One leg in MuJoCo C with the task's agent; returns its metrics. ``on_cycle(i, obs,
+    agent_state, record)``, if given, sees every cycle (``results/walk_runs/trace_falls.py``)."""
     import jax.numpy as jnp
     import numpy as np
 
@@ -55,6 +56,8 @@ def replay_leg(task, m, theta, leg: int, pose, frames=None, renderer=None, camer
         rec = info["record"](_Obs(obs))
         pos.append(np.asarray(rec["pos"]))
         down.append(bool(rec["fallen"]))
+        if on_cycle is not None:
+            on_cycle(i, obs, ps, rec)
         if frames is not None and i % every == 0:
             renderer.update_scene(sim.d, camera=camera(sim.d))
             frames.append(renderer.render())
