@@ -95,17 +95,31 @@ def walk_section(merged, body_type, quick, step_y_ratio=1.0):
     return out
 
 
-def course_section(merged, body_type, quick, step_y_ratio=1.0):
+def course_section(merged, body_type, quick, step_y_ratio=1.0, curriculum=CURRICULUM):
+    """The course layers on the held-out course; each is built from ``curriculum`` (a file or
+    a run's built curriculum, so a run's own task options count) where it has the layer, else
+    from the 2014 curriculum."""
     from envs.tasks.course_cli import evaluate_course
 
     out = {}
     for layer in ("Walk_GoToTarget",) if quick else ("Walk_GoToTarget", "Walk_Sprint"):
+        source = curriculum if _has_layer(curriculum, layer) else CURRICULUM
         r = evaluate_course("forward10" if quick else "heldout", layer,
-                            [merged] if merged else [], body_type,
+                            [merged] if merged else [], body_type, curriculum=source,
                             task_options={"step_y_ratio": step_y_ratio})
         out[layer] = {k: r[k] for k in ("course", "score", "falls", "targets_reached",
                                         "targets", "mean_speed")}
     return out
+
+
+def _has_layer(curriculum, layer: str) -> bool:
+    """Whether ``curriculum`` (a file path or a built curriculum) has ``layer``."""
+    if isinstance(curriculum, (str, os.PathLike)):
+        import yaml
+
+        with open(curriculum) as f:
+            return layer in [l.get("name") for l in yaml.safe_load(f).get("layers", [])]
+    return layer in curriculum.layers
 
 
 def getup_section(merged, body_type, quick):
@@ -157,17 +171,19 @@ def kickoff_section(merged, body_type):
 
 
 def agent_card(param_files=(), body_type: int = 0, quick: bool = False,
-               approach_scenarios: int = 8, step_y_ratio: float = 1.0) -> dict:
+               approach_scenarios: int = 8, step_y_ratio: float = 1.0,
+               curriculum=CURRICULUM) -> dict:
     """The card (see the module docstring) of ``param_files`` over the defaults.
     ``step_y_ratio``: the walk tasks' tie of the sideways to the forward step limit, as the
-    walk layers were trained (1, Appendix A's, unless their task options set it)."""
+    walk layers were trained (1, Appendix A's, unless their task options set it).
+    ``curriculum`` (a file or a built curriculum) gives the course layers' task options."""
     t0 = time.perf_counter()
     merged = _merged_param_file(list(param_files))
     try:
         card = {"params": list(param_files), "body_type": body_type, "quick": quick,
                 "step_y_ratio": step_y_ratio,
                 "walk": walk_section(merged, body_type, quick, step_y_ratio),
-                "course": course_section(merged, body_type, quick, step_y_ratio),
+                "course": course_section(merged, body_type, quick, step_y_ratio, curriculum),
                 "getup": getup_section(merged, body_type, quick),
                 "kick": kick_section(merged, body_type, quick, approach_scenarios)}
         if not quick:
@@ -279,7 +295,8 @@ def write_run_card(curriculum, run_dir: str, quick: bool = True,
                    overwrite: bool = True) -> list:
     """The card of a completed run's ``params/all.txt`` into its folder; the files written
     (none for a curriculum without the Nao's tasks, or where a card of the same mode exists
-    and ``overwrite`` is false). The body type is the layers' ``task_options.body_type``."""
+    and ``overwrite`` is false). The body type is the layers' ``task_options.body_type``; the
+    course layers are measured as the run trained them (its own layers' task options)."""
     if not is_robot_curriculum(curriculum):
         return []
     if not overwrite and _card_mode(run_dir) == quick:
@@ -295,5 +312,5 @@ def write_run_card(curriculum, run_dir: str, quick: bool = True,
         raise ValueError(f"{run_dir}: the walk layers train step_y_ratio {sorted(ratios)}; "
                          "an agent card measures the walk with one")
     card = agent_card(run_param_files(run_dir), body_types.pop(), quick,
-                      step_y_ratio=ratios.pop() if ratios else 1.0)
+                      step_y_ratio=ratios.pop() if ratios else 1.0, curriculum=curriculum)
     return write_card(card, run_dir)

@@ -56,9 +56,12 @@ def test_a_finished_run_of_the_robots_tasks_gets_its_card(tmp_path, monkeypatch)
 
     calls = []
 
-    def fake_card(files, body_type, quick, step_y_ratio=1.0):
+    def fake_card(files, body_type, quick, step_y_ratio=1.0, curriculum=None):
         calls.append((files, body_type, quick) + ((step_y_ratio,) if step_y_ratio != 1 else ()))
+        curricula.append(curriculum)
         return {"params": files, "quick": quick}
+
+    curricula = []
 
     monkeypatch.setattr(AC, "agent_card", fake_card)
     monkeypatch.setattr(AC, "card_markdown", lambda card: "# card\n")
@@ -87,8 +90,34 @@ def test_a_finished_run_of_the_robots_tasks_gets_its_card(tmp_path, monkeypatch)
                         "task_options": {"step_y_ratio": 0.77}}
                        for i, (n, b) in enumerate((("W", "walk_goto"), ("V", "walk_sprint")))]}
     blocks = provided_blocks(["walk_goto", "walk_sprint"], body_type=0)
-    write_cards(Curriculum.from_dict(walk, blocks=blocks), str(tmp_path), "quick")
+    walk_cur = Curriculum.from_dict(walk, blocks=blocks)
+    write_cards(walk_cur, str(tmp_path), "quick")
     assert calls[-1][1:] == (0, True, 0.77)
+    assert curricula[-1] is walk_cur  # the course layers are built from the run's own
     walk["layers"][1]["task_options"]["step_y_ratio"] = 1.0
     with pytest.raises(ValueError, match="step_y_ratio"):
         write_cards(Curriculum.from_dict(walk, blocks=blocks), str(tmp_path), "quick")
+
+
+def test_the_course_section_builds_the_runs_own_layers(monkeypatch):
+    """A run's curriculum that has a course layer is the one it is measured with (its task
+    options count); a layer the run lacks comes from the 2014 curriculum."""
+    from envs import agent_card as AC
+    from envs.tasks import course_cli
+
+    seen = []
+
+    def fake_course(course, layer, files, body_type, curriculum, task_options):
+        seen.append((layer, curriculum))
+        return {"course": course, "score": 1.0, "falls": 0, "targets_reached": 1,
+                "targets": 1, "mean_speed": 0.5}
+
+    monkeypatch.setattr(course_cli, "evaluate_course", fake_course)
+
+    class Run:
+        layers = {"Walk_GoToTarget": None}
+
+    run = Run()
+    out = AC.course_section(None, 0, False, 1.0, run)
+    assert set(out) == {"Walk_GoToTarget", "Walk_Sprint"}
+    assert seen == [("Walk_GoToTarget", run), ("Walk_Sprint", AC.CURRICULUM)]

@@ -14,6 +14,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 import pytest
+import yaml
 
 from envs import walk as W
 from envs.tasks import course as C
@@ -250,6 +251,27 @@ def test_the_walking_agent_gets_up_after_a_fall_and_walks_on(tiny):
     assert seq[:5] == [walking.WALK, walking.FALLEN, walking.GETTING_UP, walking.RECOVERING,
                        walking.WALK], seq
     assert modes[-1] == walking.WALK
+
+
+def test_build_layer_takes_a_built_curriculum(tiny):
+    """A run's built curriculum (as train.py resolved it) builds its own layer: that layer's
+    task options hold, the budget override reaches that layer only, unknown layers fail."""
+    from envs.tasks.build import build_layer
+    from oll.config import build_curriculum
+
+    with open("configs/curriculum/oll2014.yaml") as f:
+        spec = yaml.safe_load(f)
+    for layer in spec["layers"]:
+        if layer["name"] == "Walk_GoToTarget":
+            layer["task_options"] = {"course": tiny, "step_y_ratio": 0.77}
+    run = build_curriculum(spec)
+    cur, layer, options, task = build_layer(run, "Walk_GoToTarget", scenarios=2)
+    assert cur is run and layer.budget.scenarios == 2
+    assert run.layers[layer.name].budget.scenarios != 2
+    assert options == {"course": tiny, "step_y_ratio": 0.77}
+    assert task.info["cycles"] > 0
+    with pytest.raises(SystemExit, match="unknown layer 'Nope'"):
+        build_layer(run, "Nope")
 
 
 @pytest.mark.slow

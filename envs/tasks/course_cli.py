@@ -86,10 +86,11 @@ def _jitted(policy):
 
 def evaluate_course(course: str, layer: str = "Walk_GoToTarget", param_files=(),
                     body_type: int = 0, seed=None, video=None, fps: int = 25,
-                    curriculum: str = "configs/curriculum/oll2014.yaml",
+                    curriculum="configs/curriculum/oll2014.yaml",
                     task_options: dict | None = None) -> dict:
-    """Walk every leg of ``course`` in MuJoCo C; per-leg and total metrics. ``task_options``
-    go over the layer's own (``step_y_ratio=0.77``), as ``scripts/eval_layer.py --option``."""
+    """Walk every leg of ``course`` in MuJoCo C; per-leg and total metrics. ``curriculum``: a
+    file or a built curriculum (``envs.tasks.build.build_layer``). ``task_options`` go over
+    the layer's own (``step_y_ratio=0.77``), as ``scripts/eval_layer.py --option``."""
     import jax
     import numpy as np
 
