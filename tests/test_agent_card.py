@@ -4,6 +4,7 @@ import json
 import os
 import subprocess
 import sys
+import types
 
 import pytest
 
@@ -114,10 +115,7 @@ def test_the_course_section_builds_the_runs_own_layers(monkeypatch):
 
     monkeypatch.setattr(course_cli, "evaluate_course", fake_course)
 
-    class Run:
-        layers = {"Walk_GoToTarget": None}
-
-    run = Run()
+    run = types.SimpleNamespace(layers={"Walk_GoToTarget": None})
     out = AC.course_section(None, 0, False, 1.0, run)
     assert set(out) == {"Walk_GoToTarget", "Walk_Sprint"}
     assert seen == [("Walk_GoToTarget", run), ("Walk_Sprint", AC.CURRICULUM)]
