@@ -25,7 +25,6 @@ module takes about 3 min here, hence ``slow``.
 """
 import jax
 import jax.numpy as jnp
-import mujoco
 import numpy as np
 import pytest
 import yaml

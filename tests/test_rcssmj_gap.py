@@ -12,13 +12,11 @@ the measurement or of a place, not the physics' own spread.
 """
 import math
 import shutil
-import sys
 
 import numpy as np
 import pytest
 
 from envs.agents.rcssmj import gap
-from oll import tasks
 
 
 @pytest.fixture(scope="module")
