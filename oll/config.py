@@ -307,3 +307,46 @@ def build_curriculum(spec, budget: Mapping | None = None, task_options: Mapping 
         if isinstance(spec.get("blocks"), dict):
             blocks = provided_blocks(list(spec["blocks"]), body_type=extra.get("body_type", 0))
     return Curriculum.from_dict(spec, blocks=blocks, variant=variant)
+
+
+RUN_CONFIG = "config_resolved.yaml"
+
+
+def run_config(run_dir: str) -> dict:
+    """The resolved config a ``scripts/train.py`` run wrote into its folder, as plain
+    containers; a missing or malformed file raises ``ConfigError`` naming it."""
+    import yaml
+
+    path = os.path.join(run_dir, RUN_CONFIG)
+    if not os.path.isfile(path):
+        raise ConfigError(f"{path} not found (not a run folder of scripts/train.py?)")
+    try:
+        _, cfg = _read_yaml(path)
+    except (OSError, UnicodeDecodeError, yaml.YAMLError) as e:
+        raise ConfigError(f"{path}: unreadable ({type(e).__name__})") from None
+    missing = [k for k in ("curriculum", "budget", "task_options", "variant")
+               if not isinstance(cfg, dict) or k not in cfg]
+    if missing:
+        raise ConfigError(f"{path}: no {', '.join(missing)} (not a train.py config)")
+    return cfg
+
+
+def run_curriculum(run_dir: str):
+    """(config, Curriculum) of a run folder: the curriculum built from the run's own
+    ``config_resolved.yaml`` exactly as ``scripts/train.py`` built it (its task packages,
+    budget overrides, task options and variant), so a tool reading a run afterwards (export,
+    agent card) measures the layers the run trained. Errors: ``ConfigError`` (the file),
+    ``CurriculumError`` (its curriculum), both naming the file."""
+    from oll.curriculum import CurriculumError
+    from oll.tasks import TaskError, set_task_packages
+
+    cfg = run_config(run_dir)
+    path = os.path.join(run_dir, RUN_CONFIG)
+    try:
+        if cfg.get("task_packages"):
+            set_task_packages(list(cfg["task_packages"]))
+        cur = build_curriculum(cfg["curriculum"], cfg["budget"], cfg["task_options"],
+                               cfg["variant"])
+    except (CurriculumError, TaskError) as e:
+        raise CurriculumError(f"{path}: {e}") from None
+    return cfg, cur

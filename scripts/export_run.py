@@ -17,35 +17,26 @@ import os
 import sys
 
 
-
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("run_dir")
     p.add_argument("--json", action="store_true")
     a = p.parse_args(argv)
-    from omegaconf import OmegaConf
     from oll.checkpoint import CheckpointError
-    from oll.config import build_curriculum
+    from oll.config import ConfigError, run_curriculum
     from oll.curriculum import CurriculumError
     from oll.params import ParamError
     from oll.runner import export_latest
 
-    cfg_path = os.path.join(a.run_dir, "config_resolved.yaml")
-    if not os.path.exists(cfg_path):
-        raise SystemExit(f"error: {cfg_path} not found (not a run directory of train.py?)")
-    cfg = OmegaConf.load(cfg_path)
     try:
-        cur = build_curriculum(OmegaConf.to_container(cfg.curriculum, resolve=True),
-                               OmegaConf.to_container(cfg.budget, resolve=True),
-                               OmegaConf.to_container(cfg.task_options, resolve=True),
-                               cfg.variant)
+        cfg, cur = run_curriculum(a.run_dir)
         init = cfg.get("init_params") or []  # paths as train.py was given them (its cwd)
         init = cur.registry.read_param_files(list(init)) if init else None
-        out = export_latest(cur, a.run_dir, seed=cfg.seed,
-                            layers=list(cfg.layers) if cfg.layers else None,
-                            optimizer=OmegaConf.to_container(cfg.optimizer, resolve=True),
+        out = export_latest(cur, a.run_dir, seed=cfg["seed"],
+                            layers=list(cfg["layers"]) if cfg.get("layers") else None,
+                            optimizer=cfg["optimizer"],
                             init_theta=init)
-    except (CheckpointError, CurriculumError, ParamError) as e:
+    except (CheckpointError, ConfigError, CurriculumError, ParamError) as e:
         raise SystemExit(f"error: {e}")
     if a.json:
         print(json.dumps(out))
