@@ -138,7 +138,9 @@ def getup_section(merged, body_type, quick):
     return out
 
 
-def kick_section(merged, body_type, quick, approach_scenarios):
+def kick_section(merged, body_type, quick, approach_scenarios, curriculum=CURRICULUM):
+    """Each kick standing behind the ball, then Kick_Fast_Behavior after a walk approach,
+    built from ``curriculum`` where it has that layer (else the 2014 curriculum)."""
     from envs.skills.cli import evaluate
     from envs.tasks.agent_cli import evaluate_agent_task
 
@@ -151,8 +153,10 @@ def kick_section(merged, body_type, quick, approach_scenarios):
                                  task=task)
         out[block] = {k: (bool(met[k]) if k == "kicked" else round(float(met[k]), 3))
                       for k in ("kicked", "dist_forward", "kick_time", "fitness")}
-    r = evaluate_agent_task("Kick_Fast_Behavior", [merged] if merged else [], body_type,
-                            1 if quick else approach_scenarios)
+    layer = "Kick_Fast_Behavior"
+    r = evaluate_agent_task(layer, [merged] if merged else [], body_type,
+                            1 if quick else approach_scenarios,
+                            curriculum=curriculum if _has_layer(curriculum, layer) else CURRICULUM)
     out["kick_fast_after_approach"] = {
         k: r["mean"][k] for k in ("fitness", "kick_started", "kicked", "ran_into_ball", "fell",
                                   "dist_forward", "approach_time")}
@@ -176,7 +180,8 @@ def agent_card(param_files=(), body_type: int = 0, quick: bool = False,
     """The card (see the module docstring) of ``param_files`` over the defaults.
     ``step_y_ratio``: the walk tasks' tie of the sideways to the forward step limit, as the
     walk layers were trained (1, Appendix A's, unless their task options set it).
-    ``curriculum`` (a file or a built curriculum) gives the course layers' task options."""
+    ``curriculum`` (a file or a built curriculum) gives the course layers' and the kick
+    approach's task options."""
     t0 = time.perf_counter()
     merged = _merged_param_file(list(param_files))
     try:
@@ -185,7 +190,7 @@ def agent_card(param_files=(), body_type: int = 0, quick: bool = False,
                 "walk": walk_section(merged, body_type, quick, step_y_ratio),
                 "course": course_section(merged, body_type, quick, step_y_ratio, curriculum),
                 "getup": getup_section(merged, body_type, quick),
-                "kick": kick_section(merged, body_type, quick, approach_scenarios)}
+                "kick": kick_section(merged, body_type, quick, approach_scenarios, curriculum)}
         if not quick:
             card["kickoff"] = kickoff_section(merged, body_type)
     finally:
@@ -291,6 +296,24 @@ def _card_mode(run_dir: str):
         return None
 
 
+def run_robot(curriculum, where: str) -> tuple:
+    """(body type, walk ``step_y_ratio``) a curriculum's layers train: the layers'
+    ``task_options.body_type`` (one robot) and the walk layers' tie of the sideways to the
+    forward step limit (1, Appendix A's, where no walk layer sets it). A curriculum of
+    several body types or ratios raises ValueError naming ``where``."""
+    body_types = {int(layer.task_options.get("body_type", 0))
+                  for layer in curriculum.layers.values()}
+    if len(body_types) != 1:
+        raise ValueError(f"{where}: the layers train body types {sorted(body_types)}; "
+                         "an agent card is of one robot")
+    ratios = {float(layer.task_options.get("step_y_ratio", 1.0))
+              for layer in curriculum.layers.values() if layer.task.startswith("walk_")}
+    if len(ratios) > 1:
+        raise ValueError(f"{where}: the walk layers train step_y_ratio {sorted(ratios)}; "
+                         "an agent card measures the walk with one")
+    return body_types.pop(), ratios.pop() if ratios else 1.0
+
+
 def write_run_card(curriculum, run_dir: str, quick: bool = True,
                    overwrite: bool = True) -> list:
     """The card of a completed run's ``params/all.txt`` into its folder; the files written
@@ -301,16 +324,7 @@ def write_run_card(curriculum, run_dir: str, quick: bool = True,
         return []
     if not overwrite and _card_mode(run_dir) == quick:
         return []
-    body_types = {int(layer.task_options.get("body_type", 0))
-                  for layer in curriculum.layers.values()}
-    if len(body_types) != 1:
-        raise ValueError(f"{run_dir}: the layers train body types {sorted(body_types)}; "
-                         "an agent card is of one robot")
-    ratios = {float(layer.task_options.get("step_y_ratio", 1.0))
-              for layer in curriculum.layers.values() if layer.task.startswith("walk_")}
-    if len(ratios) > 1:
-        raise ValueError(f"{run_dir}: the walk layers train step_y_ratio {sorted(ratios)}; "
-                         "an agent card measures the walk with one")
-    card = agent_card(run_param_files(run_dir), body_types.pop(), quick,
-                      step_y_ratio=ratios.pop() if ratios else 1.0, curriculum=curriculum)
+    body_type, step_y_ratio = run_robot(curriculum, run_dir)
+    card = agent_card(run_param_files(run_dir), body_type, quick, step_y_ratio=step_y_ratio,
+                      curriculum=curriculum)
     return write_card(card, run_dir)

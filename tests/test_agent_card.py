@@ -119,3 +119,85 @@ def test_the_course_section_builds_the_runs_own_layers(monkeypatch):
     out = AC.course_section(None, 0, False, 1.0, run)
     assert set(out) == {"Walk_GoToTarget", "Walk_Sprint"}
     assert seen == [("Walk_GoToTarget", run), ("Walk_Sprint", AC.CURRICULUM)]
+
+
+def _run_folder(tmp_path, overrides):
+    """A run folder as scripts/train.py leaves it: its resolved config and a params file."""
+    from omegaconf import OmegaConf
+    from test_bad_input import compose
+
+    run = tmp_path / "run"
+    (run / "params").mkdir(parents=True)
+    (run / "params" / "all.txt").write_text("")
+    cfg = compose(["curriculum=oll2014", *overrides], run)
+    (run / "config_resolved.yaml").write_text(OmegaConf.to_yaml(cfg, resolve=True))
+    return run
+
+
+def test_a_run_folder_is_carded_as_the_run_built_it(tmp_path, monkeypatch):
+    """scripts/evaluate_agent.py RUN_DIR rebuilds the run's curriculum from its
+    config_resolved.yaml: the card gets the run's body type, walk step_y_ratio and layers
+    (their task options); --body-type still overrides; a malformed config is one line."""
+    from test_bad_input import _load_script
+
+    from envs import agent_card as AC
+
+    seen = []
+
+    def fake_card(files, body_type, quick, approach_scenarios, step_y_ratio, curriculum):
+        seen.append((body_type, step_y_ratio, curriculum))
+        return {"params": files}
+
+    monkeypatch.setattr(AC, "agent_card", fake_card)
+    monkeypatch.setattr(AC, "card_markdown", lambda card: "# card\n")
+    script = _load_script("evaluate_agent")
+    run = _run_folder(tmp_path, ["+task_options.body_type=2",
+                                 "+task_options.step_y_ratio=0.77"])
+    assert script.main([str(run), "--quick"]) == 0
+    body_type, ratio, cur = seen[-1]
+    assert (body_type, ratio) == (2, 0.77)
+    assert cur.layers["Walk_GoToTarget"].task_options["body_type"] == 2
+    assert cur.layers["Kick_Fast_Behavior"].task_options["step_y_ratio"] == 0.77
+    assert script.main([str(run), "--quick", "--body-type", "1"]) == 0
+    assert seen[-1][:2] == (1, 0.77)
+    # a folder without the config (params only): the 2014 curriculum, type 0, ratio 1
+    (run / "config_resolved.yaml").rename(run / "elsewhere.yaml")
+    assert script.main([str(run), "--quick"]) == 0
+    assert seen[-1] == (0, 1.0, AC.CURRICULUM)
+    (run / "config_resolved.yaml").write_text("curriculum: [unclosed\n")
+    with pytest.raises(SystemExit) as e:
+        script.main([str(run), "--quick"])
+    assert "config_resolved.yaml" in str(e.value) and "\n" not in str(e.value)
+    from oll.config import ConfigError, run_config
+    from oll.tasks import set_task_packages
+
+    set_task_packages(None)
+    (run / "config_resolved.yaml").write_text("seed: 0\n")
+    with pytest.raises(ConfigError, match="no curriculum, budget, task_options, variant"):
+        run_config(str(run))
+    with pytest.raises(ConfigError, match="not found"):
+        run_config(str(tmp_path))
+
+
+def test_the_kick_approach_is_built_from_the_runs_curriculum(monkeypatch):
+    """The card's Kick_Fast_Behavior after a walk approach uses the run's own layer where
+    the run has it, else the 2014 curriculum's."""
+    from envs import agent_card as AC
+    from envs.skills import cli as skills_cli
+    from envs.tasks import agent_cli
+
+    seen = []
+
+    def fake_agent(layer, files, body_type, scenarios, curriculum):
+        seen.append(curriculum)
+        return {"mean": dict.fromkeys(("fitness", "kick_started", "kicked", "ran_into_ball",
+                                       "fell", "dist_forward", "approach_time"), 0.0),
+                "scenarios": [{}]}
+
+    monkeypatch.setattr(agent_cli, "evaluate_agent_task", fake_agent)
+    monkeypatch.setattr(skills_cli, "evaluate", lambda *a, **k: (
+        {"kicked": True, "dist_forward": 1.0, "kick_time": 1.0, "fitness": 1.0}, None, None))
+    run = types.SimpleNamespace(layers={"Kick_Fast_Behavior": None})
+    AC.kick_section(None, 0, True, 1, run)
+    AC.kick_section(None, 0, True, 1, types.SimpleNamespace(layers={}))
+    assert seen == [run, AC.CURRICULUM]

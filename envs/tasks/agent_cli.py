@@ -111,10 +111,11 @@ def _jitted(fn):
 
 def evaluate_agent_task(layer: str, param_files=(), body_type: int = 0, scenarios: int = 4,
                        seed: int = 0, video=None, fps: int = 25,
-                       curriculum: str = "configs/curriculum/oll2014.yaml",
+                       curriculum="configs/curriculum/oll2014.yaml",
                        task_options: dict | None = None) -> dict:
     """Replay ``scenarios`` scenarios of walking-agent task ``layer`` in MuJoCo C
-    (``task_options`` over the layer's own)."""
+    (``task_options`` over the layer's own); ``curriculum`` is a curriculum file or a built
+    curriculum (a run's own, ``oll.config.run_curriculum``)."""
     import jax
     import numpy as np
 
