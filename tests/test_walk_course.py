@@ -310,3 +310,23 @@ def test_walk_cli_reads_a_runs_registry_names(tmp_path):
                         "--seconds", "0.4", "--json"], capture_output=True, text=True,
                        timeout=600)
     assert r.returncode == 2 and "max_step_size_x" in r.stderr
+
+
+@pytest.mark.slow  # two compiles of the walk rollout, ~1 min on 2 cores
+def test_one_trial_is_the_tasks_own(tiny):
+    """``task.info["trial"]`` (one leg from one key's start, for matched replays such as
+    results/walk_runs/mjx_vs_c_heldout.py) gives the very scores the task averages."""
+    from envs.tasks import common
+    from envs.tasks.build import build_layer
+
+    cur, _, _, task = build_layer("configs/curriculum/oll2014.yaml", "Walk_GoToTarget",
+                                  task_options={"course": tiny}, scenarios=2)
+    theta = jnp.asarray(cur.registry.defaults, jnp.float32)
+    key = jax.random.PRNGKey(3)
+    f, _ = jax.jit(task.evaluate)(theta, key)
+    k_legs, k_run = jax.random.split(key)
+    legs = task.info["scenario_legs"](k_legs)
+    scores, met = jax.jit(jax.vmap(task.info["trial"], in_axes=(None, 0, 0, None)))(
+        theta, legs, common.scenario_keys(k_run, 2), jnp.asarray(True))
+    assert set(met) >= {"score", "falls", "distance_to_targets"}
+    assert float(f) == pytest.approx(float(jnp.mean(scores)) * 2, abs=1e-5)

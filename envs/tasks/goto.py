@@ -111,7 +111,8 @@ def build_course_task(curriculum, layer, cfg: WalkCourseConfig):
     info = {"body_type": cfg.body_type, "cycles": n_cycles, "settle_cycles": settle,
             "failure": FAILURE, "course": course, "scenario_legs": scenario_legs,
             "start_pose": parts.start_pose, "make_agent": make_agent, "policy": parts.policy,
-            "score": score, "record": record, "stand": parts.stand}
+            "score": score, "record": record, "stand": parts.stand,
+            "trial": one}  # (theta, leg, key, run) -> (score, metrics): one leg from key's start
     return tasks.Task(layer.task, evaluate, n, info)
 
 
