@@ -8,9 +8,9 @@ A run's values are its ``params/all.txt`` (a finished curriculum), else its fini
 layers' ``params/<layer>.txt`` in name order; the run's ``config_resolved.yaml`` rebuilds its
 curriculum, so the course layers and the kick approach are measured with the run's own task
 options, and its body type and walk ``step_y_ratio`` are the defaults of ``--body-type`` and
-``--step-y-ratio`` (a folder without that file: the 2014 curriculum, type 0, ratio 1). Writes ``agent_card.json`` and
-``agent_card.md`` into the run folder (``--out DIR`` elsewhere) and prints the card
-(``envs.agent_card`` says what is measured).
+``--step-y-ratio`` (a folder without that file: the 2014 curriculum, type 0, ratio 1).
+Writes ``agent_card.json`` and ``agent_card.md`` into the run folder (``--out DIR``
+elsewhere) and prints the card (``envs.agent_card`` says what is measured).
 """
 import argparse
 import contextlib

@@ -13,7 +13,6 @@ from the directory train.py ran in).
 """
 import argparse
 import json
-import os
 import sys
 
 
@@ -30,6 +29,10 @@ def main(argv=None):
 
     try:
         cfg, cur = run_curriculum(a.run_dir)
+        missing = [k for k in ("seed", "optimizer") if k not in cfg]
+        if missing:
+            raise ConfigError(f"{a.run_dir}/config_resolved.yaml: no {', '.join(missing)} "
+                              "(not a train.py config)")
         init = cfg.get("init_params") or []  # paths as train.py was given them (its cwd)
         init = cur.registry.read_param_files(list(init)) if init else None
         out = export_latest(cur, a.run_dir, seed=cfg["seed"],
