@@ -39,8 +39,14 @@ def main(argv=None) -> int:
         raise SystemExit("error: give a run folder, --params files or --defaults (one of them)")
     files = list(a.params)
     with contextlib.redirect_stdout(io.StringIO()):
-        from envs.agent_card import (CURRICULUM, agent_card, card_markdown, run_param_files,
-                                     run_robot, write_card)
+        from envs.agent_card import (
+            CURRICULUM,
+            agent_card,
+            card_markdown,
+            run_param_files,
+            run_robot,
+            write_card,
+        )
     curriculum, body_type, ratio = CURRICULUM, 0, 1.0
     if a.run_dir:
         if not os.path.isdir(a.run_dir):
