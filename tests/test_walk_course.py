@@ -206,6 +206,8 @@ def test_c_replay_cli_walks_a_course_and_rejects_bad_files(tiny, tmp_path, capsy
     assert [l["leg"] for l in out["legs"]] == ["fwd", "side"]
     assert course_cli.main(["--course", tiny, "--option", "step_y_ratio=5"]) == 2
     assert "step_y_ratio must be a number in (0, 2]" in capsys.readouterr().err
+    assert course_cli.main(["--course", tiny, "--physics", "iteration=20"]) == 2
+    assert "iteration" in capsys.readouterr().err
     bad = tmp_path / "bad.json"
     bad.write_text(json.dumps({"segments": [{"kind": "walk", "seconds": 1}]}))
     r = subprocess.run([sys.executable, "scripts/evaluate.py", "course", "--course", str(bad)],

@@ -148,12 +148,17 @@ def main(argv=None) -> int:
     ap.add_argument("--option", action="append", default=[], metavar="KEY=VALUE",
                     help="a task option over the layer's own, e.g. step_y_ratio=0.77 "
                     "(repeatable)")
+    ap.add_argument("--physics", default="", metavar="KEY=VALUE,...",
+                    help="MuJoCo C model options over the task's, as eval_layer.py --physics "
+                    "(e.g. iterations=20)")
     ap.add_argument("--video", default=None, help="write a clip of every leg (.mp4 or .gif)")
     ap.add_argument("--json", action="store_true")
     a = ap.parse_args(argv)
-    from envs.tasks.build import parse_option
+    from envs.tasks.build import parse_option, parse_physics
 
     extra = dict(parse_option(kv, "--option") for kv in a.option)
+    if a.physics:
+        extra["physics"] = parse_physics(a.physics)
 
     try:
         with contextlib.redirect_stdout(io.StringIO()):
