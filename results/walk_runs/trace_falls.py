@@ -1,6 +1,6 @@
 """Trace the cycles before a learned walk's first fall on one held-out leg, in MuJoCo C.
 
-    python results/walk_runs/trace_falls.py LEG SEED[,SEED...] WALK_PARAMS
+    python results/walk_runs/trace_falls.py LEG SEED[,SEED...] WALK_PARAMS [PHYSICS]
 
 The replay is `scripts/evaluate.py course --course heldout --seed S`'s own
 (envs.tasks.course_cli.replay_leg: the same agent, starts and physics); this prints, every
@@ -8,7 +8,8 @@ The replay is `scripts/evaluate.py course --course heldout --seed S`'s own
 the agent's getup starts), the walk engine's filtered step (x, y m, theta rad per phase),
 its torso pitch/roll estimate (rad), the torso height (m) and the recorder's fallen flag.
 The getups are the learned GetUp_Back of 2026-12-23 and the hand-written front, as in
-training.
+training. PHYSICS (``key=value,...``, e.g. ``iterations=20``) changes the C model, as
+``scripts/evaluate.py course --physics``.
 """
 import sys
 
@@ -25,9 +26,10 @@ GETUP = "results/getup_reruns_2026-12-23/GetUp_Back_Primitive/params/GetUp_Back_
 
 def main():
     leg_name, seeds, params = sys.argv[1], [int(s) for s in sys.argv[2].split(",")], sys.argv[3]
+    physics = sys.argv[4] if len(sys.argv) > 4 else ""
     course = load_course("heldout")
     cur, _, options, task = build_layer("configs/curriculum/oll2014.yaml", "Walk_GoToTarget",
-                                        task_options={"course": "heldout"},
+                                        physics=physics, task_options={"course": "heldout"},
                                         scenarios=len(course.legs))
     theta = cur.registry.read_param_files([GETUP, params])
     m = common.world(0, 1, False, options.get("physics"))[0]
