@@ -195,8 +195,8 @@ def test_walk_task_configs_are_checked(tiny):
             tasks.configure("walk_goto_target", step_y_ratio=bad)
 
 
-def test_c_replay_cli_walks_a_course_and_rejects_bad_files(tiny, tmp_path, capsys):
-    from envs.tasks import course_cli
+def test_c_replay_cli_walks_a_course_and_rejects_bad_files(tiny, tmp_path, capsys, monkeypatch):
+    from envs.tasks import common, course_cli
 
     assert course_cli.main(["--course", tiny, "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
@@ -207,7 +207,19 @@ def test_c_replay_cli_walks_a_course_and_rejects_bad_files(tiny, tmp_path, capsy
     assert course_cli.main(["--course", tiny, "--option", "step_y_ratio=5"]) == 2
     assert "step_y_ratio must be a number in (0, 2]" in capsys.readouterr().err
     assert course_cli.main(["--course", tiny, "--physics", "iteration=20"]) == 2
-    assert "iteration" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "unknown physics option(s) ['iteration']" in err and len(err.strip().splitlines()) == 1
+    built, world = [], common.world  # --physics reaches the MuJoCo C model the replay steps
+
+    def recording_world(*args, **kwargs):
+        out = world(*args, **kwargs)
+        built.append(int(out[0].opt.iterations))
+        return out
+
+    monkeypatch.setattr(common, "world", recording_world)
+    assert course_cli.main(["--course", tiny, "--physics", "iterations=7", "--json"]) == 0
+    assert built and set(built) == {7}
+    capsys.readouterr()
     bad = tmp_path / "bad.json"
     bad.write_text(json.dumps({"segments": [{"kind": "walk", "seconds": 1}]}))
     r = subprocess.run([sys.executable, "scripts/evaluate.py", "course", "--course", str(bad)],

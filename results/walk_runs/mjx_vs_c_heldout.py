@@ -10,7 +10,8 @@ leg, read from ``C_EVAL_DIR/c_heldout_seed<S>.json`` (written by eval_cpu.sh). S
 engines are compared trial by trial on the same starts, with only the physics differing.
 The getups are the learned GetUp_Back of 2026-12-23 and the hand-written front, as in
 training. ``--physics`` changes MJX's model only (as ``scripts/eval_layer.py --physics``,
-e.g. ``sole_spheres=true`` or ``iterations=20``), to ask which MJX physics predicts C. Prints one JSON object: per trial both engines' score and falls, and the totals.
+e.g. ``sole_spheres=true`` or ``iterations=20``), to ask which MJX physics predicts C.
+Prints one JSON object: per trial both engines' score and falls, and the totals.
 """
 import argparse
 import contextlib
@@ -64,8 +65,7 @@ def main():
     total["fall_in_mjx_only"] = sum(r["mjx"]["falls"] > 0 and r["c"]["falls"] == 0 for r in rows)
     total["fall_in_both"] = sum(r["mjx"]["falls"] > 0 and r["c"]["falls"] > 0 for r in rows)
     print(json.dumps({"params": [GETUP, params], "seeds": seeds, "mjx_physics": a.physics,
-                      "totals": total,
-                      "trials": rows}))
+                      "totals": total, "trials": rows}))
 
 
 if __name__ == "__main__":
