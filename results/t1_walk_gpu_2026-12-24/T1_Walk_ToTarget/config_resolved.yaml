@@ -81,7 +81,7 @@ checkpoint_every: 10
 select: mean
 concurrent_layers: false
 resume: true
-time_limit_s: 332
+time_limit_s: 540
 init_params: []
 progress: false
 tensorboard: false
