@@ -269,7 +269,8 @@ def test_the_walking_agent_gets_up_after_a_fall_and_walks_on(tiny):
 
 def test_build_layer_takes_a_built_curriculum(tiny):
     """A run's built curriculum (as train.py resolved it) builds its own layer: that layer's
-    task options hold, the budget override reaches that layer only, unknown layers fail."""
+    task options hold, the budget override reaches that layer only, ``physics`` merges into
+    the layer's own physics options, unknown layers fail."""
     from envs.tasks.build import build_layer
     from oll.config import build_curriculum
 
@@ -277,13 +278,22 @@ def test_build_layer_takes_a_built_curriculum(tiny):
         spec = yaml.safe_load(f)
     for layer in spec["layers"]:
         if layer["name"] == "Walk_GoToTarget":
-            layer["task_options"] = {"course": tiny, "step_y_ratio": 0.77}
+            layer["task_options"] = {"course": tiny, "step_y_ratio": 0.77,
+                                     "physics": {"iterations": 6}}
     run = build_curriculum(spec)
     cur, layer, options, task = build_layer(run, "Walk_GoToTarget", scenarios=2)
     assert cur is run and layer.budget.scenarios == 2
     assert run.layers[layer.name].budget.scenarios != 2
-    assert options == {"course": tiny, "step_y_ratio": 0.77}
+    assert options == {"course": tiny, "step_y_ratio": 0.77, "physics": {"iterations": 6}}
     assert task.info["cycles"] > 0
+    # --physics merges into the layer's own physics options, the flag's key winning
+    _, _, options, _ = build_layer(run, "Walk_GoToTarget", physics="iterations=8,sole_spheres=true")
+    assert options["physics"] == {"iterations": 8, "sole_spheres": True}
+    _, _, options, _ = build_layer(run, "Walk_GoToTarget", physics="ls_iterations=10")
+    assert options["physics"] == {"iterations": 6, "ls_iterations": 10}
+    _, _, options, _ = build_layer(run, "Walk_GoToTarget", physics="iterations=9",
+                                   task_options={"physics": {"iterations": 7, "ls_iterations": 3}})
+    assert options["physics"] == {"iterations": 9, "ls_iterations": 3}
     with pytest.raises(SystemExit, match="unknown layer 'Nope'"):
         build_layer(run, "Nope")
 

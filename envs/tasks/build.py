@@ -11,7 +11,8 @@ def build_layer(curriculum_path, layer_name: str, physics: str = "",
                 body_type: int | None = None, task_options: dict | None = None, **budget):
     """(curriculum, layer, task options, task) of one layer of a curriculum file, with
     ``budget`` overrides (``scenarios=64``, ``population=...``) applied to that layer only and
-    ``physics`` given as ``key=value,...`` and ``task_options`` over the layer's own. The
+    ``task_options`` over the layer's own, and ``physics`` given as ``key=value,...``; the
+    physics options of both merge key by key into the layer's own (``physics`` winning). The
     curriculum is built as ``scripts/train.py`` builds it (``oll.config.build_curriculum``:
     its own ``task_packages`` join the task packages); ``body_type`` (a Nao option) is passed
     to the task only when given. ``curriculum_path`` may instead be an already built
@@ -31,11 +32,14 @@ def build_layer(curriculum_path, layer_name: str, physics: str = "",
             raise SystemExit(f"error: unknown layer {layer_name!r}; layers: {list(cur.layers)}")
         layer = cur.layers[layer_name]
         layer = dataclasses.replace(layer, budget=dataclasses.replace(layer.budget, **over))
-    options = {**dict(layer.task_options), **dict(task_options or {})}
+    own = dict(layer.task_options)
+    options = {**own, **dict(task_options or {})}
     if body_type is not None:
         options["body_type"] = body_type
-    if physics:
-        options["physics"] = parse_physics(physics)
+    # physics overrides go over the layer's own physics options key by key
+    extra_physics = {**dict((task_options or {}).get("physics") or {}), **parse_physics(physics)}
+    if extra_physics:
+        options["physics"] = {**dict(own.get("physics") or {}), **extra_physics}
     with contextlib.redirect_stdout(io.StringIO()):  # "Failed to import warp"
         task = tasks.make(layer.task, cur, layer, **options)
     return cur, layer, options, task
