@@ -16,6 +16,10 @@
 #   ROOT=runs/walk_ball LAYERS=Walk_PositionToDribble,Walk_ApproachToKick \
 #     EXTRA="init_params=[<getup params>,runs/walk/params/all.txt]" bash results/walk_runs/gpu_walk.sh 560
 # A ball layer's held-out check is 64 start draws from a seed the training never used.
+# EVAL_OPTIONS adds eval_layer.py flags to every check, so a run trained with a task option
+# is measured with it too; the lateral-tie run (docs/results.md, Walk_GoToTarget):
+#   ROOT=runs/walk_tie077 LAYERS=Walk_GoToTarget EVAL_OPTIONS="--option step_y_ratio=0.770079" \
+#     EXTRA="init_params=[<getup params>] +task_options.step_y_ratio=0.770079" bash results/walk_runs/gpu_walk.sh 560
 set -u
 deadline=$(( $(date +%s) + ${1:-540} ))
 root=${ROOT:-runs/walk}
@@ -44,7 +48,7 @@ if [ "$(cat "$root.rc")" = 0 ]; then
       out="$root.$layer.$name.eval.json"
       [ -s "$out" ] && continue
       left=$(( deadline - $(date +%s) - 10 )); [ "$left" -lt 60 ] && break 2
-      timeout -s KILL "$left" python3 scripts/eval_layer.py --layer $layer ${opt:+--option $opt} \
+      timeout -s KILL "$left" python3 scripts/eval_layer.py --layer $layer ${opt:+--option $opt} ${EVAL_OPTIONS:-} \
         --scenarios $n --seed 20261216 --params "$root/params/all.txt" --json \
         > "$out" 2>"$out.err" || rm -f "$out"
     done
