@@ -170,6 +170,69 @@ def test_kick_starts_keep_their_clearance_in_mujoco_c(t1):
             assert c_gap >= 0.015 - 2e-4 and abs(c_gap - g) < 1e-3, (c_gap, g)
 
 
+def _roll_c(m, speed: float, seconds: float = 3.0) -> float:
+    """How far (m) a ball launched rolling at ``speed`` travels in ``seconds`` in MuJoCo C."""
+    import mujoco
+
+    from envs.booster.tasks import common
+
+    L = common.Layout.of(m)
+    d = mujoco.MjData(m)
+    mujoco.mj_resetDataKeyframe(m, d, 0)
+    d.qpos[L.ball_q:L.ball_q + 3] = [1.0, 0.0, 0.11]
+    d.qvel[L.ball_v:L.ball_v + 6] = [speed, 0, 0, 0, speed / 0.11, 0]
+    mujoco.mj_forward(m, d)
+    x0 = d.qpos[L.ball_q]
+    for _ in range(round(seconds / m.opt.timestep)):
+        mujoco.mj_step(m, d)
+    return float(d.qpos[L.ball_q] - x0)
+
+
+def test_the_kick_world_has_the_servers_air(t1):
+    """The kick task's world carries the server's air (fluid forces): a ball rolled at 6 m/s
+    in it travels as in the server's physics (our C model) within 1 %; without the air it
+    would travel over 20 % further, which is how far the MJX kick overshot C's."""
+    from envs.booster.model import build_model
+    from envs.booster.tasks import common, kick
+
+    physics = kick.T1KickConfig().resolve().physics
+    assert physics["fluid"] is True
+    m_task = common.world(True, physics)[0]
+    m_still = common.world(True)[0]  # the MJX default: no air
+    server = _roll_c(build_model("T1", with_ball=True, mjx=False), 6.0)
+    assert m_task.opt.density == pytest.approx(1.2)
+    assert abs(_roll_c(m_task, 6.0) - server) < 0.01 * server
+    assert _roll_c(m_still, 6.0) > 1.2 * server
+
+
+@pytest.mark.slow
+def test_mjx_rolls_the_ball_through_the_air_as_mujoco_c(t1):
+    """MJX computes the fluid forces as MuJoCo C does: the kick world's ball rolled at
+    6 m/s for 3 s lands within 1 % of C's."""
+    import contextlib
+    import io
+
+    import mujoco
+
+    with contextlib.redirect_stdout(io.StringIO()):
+        from mujoco import mjx
+    from envs.booster.tasks import common, kick
+
+    m, mx = common.world(True, kick.T1KickConfig().resolve().physics)
+    L = common.Layout.of(m)
+    d = mujoco.MjData(m)
+    mujoco.mj_resetDataKeyframe(m, d, 0)
+    d.qpos[L.ball_q:L.ball_q + 3] = [1.0, 0.0, 0.11]
+    d.qvel[L.ball_v:L.ball_v + 6] = [6.0, 0, 0, 0, 6.0 / 0.11, 0]
+    mujoco.mj_forward(m, d)
+    x0 = float(d.qpos[L.ball_q])
+    dx = jax.jit(lambda x: jax.lax.fori_loop(0, 600, lambda i, y: mjx.step(mx, y), x))(
+        mjx.put_data(m, d))
+    mjx_travel = float(dx.qpos[L.ball_q]) - x0
+    c_travel = _roll_c(m, 6.0)
+    assert abs(mjx_travel - c_travel) < 0.01 * c_travel, (mjx_travel, c_travel)
+
+
 # --- MuJoCo C replays: the same scores ---------------------------------------------------
 
 def test_mujoco_c_replays_score_the_null_policy_as_the_failure(t1):

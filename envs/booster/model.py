@@ -19,7 +19,8 @@ T1's excludes); the K1's six mesh colliders use the convex hulls of their meshes
 (data/K1/hulls.npz), which is all MuJoCo collides with. mjx=True (for MJX): the K1's mesh
 colliders become boxes of the hulls' bounding boxes; all contacts become explicit pairs
 robot collider - floor (`floor_contacts`: "all" or "feet") and robot collider - ball, plus
-ball - floor; no self-collision; no fluid forces. docs/league.md lists what this changes.
+ball - floor; no self-collision; no fluid forces unless `fluid=True` (MJX computes them as C
+does; the T1 kick task turns them on). docs/league.md lists what this changes.
 
 Foot soles in MJX (`mjx_soles`): MJX collides a box with a plane through a contact manifold
 that keeps only the corners within 1 mm of the deepest one, where MuJoCo C keeps every

@@ -361,6 +361,7 @@ def walk_mjx_record(P: Params, cycles: int = WALK_CYCLES, physics=None) -> dict:
 def kick_mjx(P: Params, physics=None) -> dict:
     from envs.booster.tasks import common, kick
 
+    physics = {**kick.T1KickConfig.PHYSICS_DEFAULTS, **dict(physics or {})}  # the task's own
     sk = P.skills["kick"]
     n = KICK_SETTLE + round(KICK_SECONDS / CYCLE)
     rec, q0 = _mjx_skill_trial(True, sk, lambda sim: kick_qpos(sim, sk), KICK_SETTLE,
