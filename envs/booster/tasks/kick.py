@@ -54,7 +54,7 @@ def score(rec, ball0, skill_start, radius: float, fall_penalty: float):
 @dataclasses.dataclass(frozen=True)
 class T1KickConfig(common.T1TaskConfig):
     # the server's air (MuJoCo's inertia-model fluid forces, density 1.2): without it the
-    # kicked ball rolls 22-31 % further in 3 s (6-10 m/s), and the library kick sent it 11.9 m
+    # kicked ball rolls 28-46 % further in 3 s (6-10 m/s), and the library kick sent it 11.9 m
     # in MJX against 9.3 m in MuJoCo C; with it 9.2 m (docs/league.md, the gap table)
     PHYSICS_DEFAULTS: ClassVar[dict] = {"fluid": True}
     skill: str = "t1_kick"
