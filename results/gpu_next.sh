@@ -1,34 +1,32 @@
 #!/usr/bin/env bash
-# The GPU work still open after 2026-12-24, in priority order, for one device call (the
-# bench rows and the step profile ran on 2026-12-24: results/gpu_bench_2026-12-24/):
-#   bash results/gpu_next.sh SECONDS        (carry .whl, runs/walk, runs/t1)
-# 1. Walk_GoToTarget generations 201-300, then Walk_Sprint (issue 16; the 2026-12-24 call
-#    for it was refused by the run-identity check after step_y_ratio was added; fixed in
-#    d7fd11e, and the resume of runs/walk checked on the CPU):
-#    results/walk_runs/gpu_walk.sh in runs/walk (set up once from the committed run:
-#    cp -r results/walk_runs/goto_h200_2026-12-23/walk runs/walk).
-# 2. With the time left, T1_Walk_ToTarget generations 31-150 (issue 20):
-#    results/reruns_2026-12-16/gpu_reruns.sh in runs/t1 (set up once:
-#    mkdir -p runs/t1 && cp -r results/t1_walk_gpu_2026-12-23/T1_Walk_ToTarget runs/t1/).
-# Each step stops at its time limit after a checkpoint and resumes in the next call; the
-# compilation caches live in the run folders (runs/walk/jaxcache, runs/t1/jaxcache), so a
-# later call skips most of the compile. Outputs: $OUT/walk_run.tgz, $OUT/t1.tgz.
-# results/gpu_concurrent.sh runs the same two as two processes on the card at once (the T1
-# run stopped if it slows the walk by more than 1.3x); it has not yet run on a card (every
-# start of 2026-12-24 was refused). Its T1_LAYERS can add the T1 getup from the C search:
-#   T1_LAYERS="T1_Walk_ToTarget:16 T1_GetUp_Back:16:init_params=[results/t1_getup_c_search_2026-12-23/t1_getup_back.taskstarts.best.txt]"
-# (that init_params override was checked with preset=quick on the 2-core CPU, 2026-12-24).
+# The GPU work still open after 2026-12-24 (evening), in priority order, for one device call:
+#   bash results/gpu_next.sh SECONDS        (carry .whl, runs/t1_getups, runs/walk_ball)
+# 1. The T1 getups (issue 20 needs one learned on a GPU): T1_GetUp_Back, then
+#    T1_GetUp_Front, each from the MuJoCo C search's best candidate for the task's own
+#    starts (results/t1_getup_c_search_2026-12-23/), at the curriculum file's budget, in
+#    runs/t1_getups/<layer> (nothing to set up: the first call starts them).
+# 2. With the time left, the ball walk layers (issue 16's PositionToDribble, then
+#    ApproachToKick) in runs/walk_ball, set up once from the committed run (generation 30):
+#    cp -r results/walk_runs/ball_h200_2026-12-24/walk_ball runs/walk_ball
+# Step 1's command was checked on the 2-core CPU on 2026-12-24 with ",preset=quick" added to
+# the back getup's overrides (2 scenarios): rc 0, start mean -5.785 (the library's MJX mean
+# is -5.98); 10 of the candidate's 40 values lie within 5 % of a bound.
+# Each step stops at its time limit after a checkpoint and resumes in the next call (carry
+# the run folders back, without their jaxcache when the carry is tight: 64 MiB with the
+# ~35 MB of wheels). Outputs: $OUT/t1_getups.tgz, $OUT/walk_run.tgz.
 set -u
 end=$(( $(date +%s) + ${1:-560} ))
 here=$(cd "$(dirname "$0")/.." && pwd)
 cd "$here"
-if [ "$(cat runs/walk.rc 2>/dev/null)" != 0 ] || [ ! -s runs/walk.Walk_Sprint.forward10.eval.json ]; then
-  JAX_COMPILATION_CACHE_DIR=$PWD/runs/walk/jaxcache EVERY=5 \
-    EXTRA="init_params=[results/getup_reruns_2026-12-23/GetUp_Back_Primitive/params/GetUp_Back_Primitive.txt]" \
-    bash results/walk_runs/gpu_walk.sh $(( end - $(date +%s) ))
-fi
+C=results/t1_getup_c_search_2026-12-23
+JAX_COMPILATION_CACHE_DIR=$PWD/runs/t1_getups/jaxcache CURRICULUM=t1 ROOT=runs/t1_getups \
+  LAYERS="T1_GetUp_Back:16:init_params=[$C/t1_getup_back.taskstarts.best.txt] T1_GetUp_Front:16:init_params=[$C/t1_getup_front.taskstarts.best.txt]" \
+  bash results/reruns_2026-12-16/gpu_reruns.sh $(( end - $(date +%s) ))
 left=$(( end - $(date +%s) ))
-if [ "$left" -gt 150 ] && [ -d runs/t1/T1_Walk_ToTarget ]; then
-  JAX_COMPILATION_CACHE_DIR=$PWD/runs/t1/jaxcache CURRICULUM=t1 ROOT=runs/t1 \
-    LAYERS="T1_Walk_ToTarget:16" bash results/reruns_2026-12-16/gpu_reruns.sh "$left"
+if [ "$left" -gt 200 ] && [ -d runs/walk_ball ]; then
+  G=results/getup_reruns_2026-12-23/GetUp_Back_Primitive/params/GetUp_Back_Primitive.txt
+  W=results/walk_runs/goto_sprint_h200_2026-12-24/walk/params/all.txt
+  JAX_COMPILATION_CACHE_DIR=$PWD/runs/walk_ball/jaxcache EVERY=5 ROOT=runs/walk_ball \
+    LAYERS=Walk_PositionToDribble,Walk_ApproachToKick EXTRA="init_params=[$G,$W]" \
+    bash results/walk_runs/gpu_walk.sh "$left"
 fi
