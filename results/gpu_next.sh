@@ -10,7 +10,8 @@
 #    cp -r results/walk_runs/ball_h200_2026-12-24/walk_ball runs/walk_ball
 # Step 1's command was checked on the 2-core CPU on 2026-12-24 with ",preset=quick" added to
 # the back getup's overrides (2 scenarios): rc 0, start mean -5.785 (the library's MJX mean
-# is -5.98); 10 of the candidate's 40 values lie within 5 % of a bound.
+# is -5.98); 10 of the 40 stored values (two generations from the candidate) lie within 5 %
+# of a bound.
 # Each step stops at its time limit after a checkpoint and resumes in the next call (carry
 # the run folders back, without their jaxcache when the carry is tight: 64 MiB with the
 # ~35 MB of wheels). Outputs: $OUT/t1_getups.tgz, $OUT/walk_run.tgz.
