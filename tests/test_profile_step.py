@@ -22,6 +22,7 @@ def world():
     return m, mm, standing_states(m, mm, 2, seed=3)
 
 
+@pytest.mark.slow  # compiles the physics step twice (about 55 s cold on 2 cores)
 def test_stage_chain_equals_the_physics_step(world):
     _, mm, states = world
     d = jax.tree_util.tree_map(lambda x: x[0], states.data)
