@@ -170,33 +170,6 @@ def test_kick_starts_keep_their_clearance_in_mujoco_c(t1):
             assert c_gap >= 0.015 - 2e-4 and abs(c_gap - g) < 1e-3, (c_gap, g)
 
 
-def _launched_ball(m, speed: float):
-    """(ball qpos address, MjData) of a T1 world with the ball rolling (no slip) at ``speed``
-    m/s along +x from (1, 0) and the robot standing."""
-    import mujoco
-
-    from envs.booster.tasks import common
-
-    L = common.Layout.of(m)
-    d = mujoco.MjData(m)
-    mujoco.mj_resetDataKeyframe(m, d, 0)
-    d.qpos[L.ball_q:L.ball_q + 3] = [1.0, 0.0, 0.11]
-    d.qvel[L.ball_v:L.ball_v + 6] = [speed, 0, 0, 0, speed / 0.11, 0]
-    mujoco.mj_forward(m, d)
-    return L.ball_q, d
-
-
-def _roll_c(m, speed: float, seconds: float = 3.0) -> float:
-    """How far (m) a ball launched rolling at ``speed`` travels in ``seconds`` in MuJoCo C."""
-    import mujoco
-
-    bq, d = _launched_ball(m, speed)
-    x0 = d.qpos[bq]
-    for _ in range(round(seconds / m.opt.timestep)):
-        mujoco.mj_step(m, d)
-    return float(d.qpos[bq] - x0)
-
-
 def test_the_kick_world_has_the_servers_air(t1):
     """The kick task's world carries the server's air (fluid forces): a ball rolled at 6 m/s
     in it travels as in the server's physics (our C model) within 1 %; without the air it
@@ -208,10 +181,10 @@ def test_the_kick_world_has_the_servers_air(t1):
     assert physics["fluid"] is True
     m_task = common.world(True, physics)[0]
     m_still = common.world(True)[0]  # the MJX default: no air
-    server = _roll_c(build_model("T1", with_ball=True, mjx=False), 6.0)
+    server = common.ball_travel_c(build_model("T1", with_ball=True, mjx=False), 6.0, 3.0)
     assert m_task.opt.density == pytest.approx(1.2)
-    assert abs(_roll_c(m_task, 6.0) - server) < 0.01 * server
-    assert _roll_c(m_still, 6.0) > 1.2 * server
+    assert abs(common.ball_travel_c(m_task, 6.0, 3.0) - server) < 0.01 * server
+    assert common.ball_travel_c(m_still, 6.0, 3.0) > 1.2 * server
 
 
 @pytest.mark.slow
@@ -226,11 +199,11 @@ def test_mjx_rolls_the_ball_through_the_air_as_mujoco_c(t1):
     from envs.booster.tasks import common, kick
 
     m, mx = common.world(True, kick.T1KickConfig().resolve().physics)
-    bq, d = _launched_ball(m, 6.0)
+    bq, d = common.Layout.of(m).ball_q, common.rolling_ball(m, 6.0)
     dx = jax.jit(lambda x: jax.lax.fori_loop(0, 600, lambda i, y: mjx.step(mx, y), x))(
         mjx.put_data(m, d))
     mjx_travel = float(dx.qpos[bq]) - float(d.qpos[bq])
-    c_travel = _roll_c(m, 6.0)
+    c_travel = common.ball_travel_c(m, 6.0, 3.0)
     assert abs(mjx_travel - c_travel) < 0.01 * c_travel, (mjx_travel, c_travel)
 
 

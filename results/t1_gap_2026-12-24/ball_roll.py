@@ -13,7 +13,6 @@ if "xla_cpu_enable_concurrency_optimized_scheduler" not in os.environ.get("XLA_F
     os.environ["XLA_FLAGS"] = (os.environ.get("XLA_FLAGS", "")
                                + " --xla_cpu_enable_concurrency_optimized_scheduler=false")
 import jax
-import mujoco
 
 with contextlib.redirect_stdout(io.StringIO()):
     from mujoco import mjx
@@ -24,30 +23,12 @@ SECONDS = 3.0
 SPEEDS = (3.0, 6.0, 10.0)
 
 
-def launched(m, speed):
-    L = common.Layout.of(m)
-    d = mujoco.MjData(m)
-    mujoco.mj_resetDataKeyframe(m, d, 0)
-    d.qpos[L.ball_q:L.ball_q + 3] = [1.0, 0.0, 0.11]
-    d.qvel[L.ball_v:L.ball_v + 6] = [speed, 0, 0, 0, speed / 0.11, 0]
-    mujoco.mj_forward(m, d)
-    return L, d
-
-
-def travel_c(m, speed):
-    L, d = launched(m, speed)
-    x0 = d.qpos[L.ball_q]
-    for _ in range(round(SECONDS / m.opt.timestep)):
-        mujoco.mj_step(m, d)
-    return d.qpos[L.ball_q] - x0
-
-
 def travel_mjx(m, mx, speed):
-    L, d = launched(m, speed)
+    bq, d = common.Layout.of(m).ball_q, common.rolling_ball(m, speed)
     n = round(SECONDS / m.opt.timestep)
     dx = jax.jit(lambda x: jax.lax.fori_loop(0, n, lambda i, y: mjx.step(mx, y), x))(
         mjx.put_data(m, d))
-    return float(dx.qpos[L.ball_q]) - d.qpos[L.ball_q]
+    return float(dx.qpos[bq]) - d.qpos[bq]
 
 
 def main():
@@ -58,7 +39,8 @@ def main():
         rows.append((f"MJX variant, fluid={fluid}, stepped by MuJoCo C", m, None))
         rows.append((f"MJX variant, fluid={fluid}, stepped by MJX", m, mx))
     for name, m, mx in rows:
-        out = [travel_c(m, v) if mx is None else travel_mjx(m, mx, v) for v in SPEEDS]
+        out = [common.ball_travel_c(m, v, SECONDS) if mx is None else travel_mjx(m, mx, v)
+               for v in SPEEDS]
         print(f"{name}: " + ", ".join(f"{v:g} m/s -> {x:.3f} m" for v, x in zip(SPEEDS, out)))
 
 

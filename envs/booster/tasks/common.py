@@ -181,6 +181,32 @@ def forward(mx, qpos, qvel=None):
     return mjx.forward(mx, d)
 
 
+def rolling_ball(m, speed: float) -> mujoco.MjData:
+    """MuJoCo C data of a T1 world (either variant, with the ball) at its stand keyframe with
+    the ball at (1, 0) rolling without slip along +x at ``speed`` m/s: the start of the
+    sim-to-sim ball rolls (how far the ball travels with and without the air)."""
+    from envs.booster.model import BALL
+
+    L = Layout.of(m)
+    d = mujoco.MjData(m)
+    mujoco.mj_resetDataKeyframe(m, d, 0)
+    r = float(m.geom_size[m.geom(BALL).id][0])
+    d.qpos[L.ball_q:L.ball_q + 3] = [1.0, 0.0, r]
+    d.qvel[L.ball_v:L.ball_v + 6] = [speed, 0, 0, 0, speed / r, 0]
+    mujoco.mj_forward(m, d)
+    return d
+
+
+def ball_travel_c(m, speed: float, seconds: float) -> float:
+    """How far (m, along +x) the :func:`rolling_ball` start's ball travels in ``seconds``
+    of MuJoCo C on ``m``."""
+    bq, d = Layout.of(m).ball_q, rolling_ball(m, speed)
+    x0 = d.qpos[bq]
+    for _ in range(round(seconds / m.opt.timestep)):
+        mujoco.mj_step(m, d)
+    return float(d.qpos[bq] - x0)
+
+
 def yaw_quat(yaw):
     return jnp.array([jnp.cos(yaw / 2), 0.0, 0.0, jnp.sin(yaw / 2)])
 
