@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# The two T1 getup layers (issue 20) learned side by side in one program on a GPU
+# (concurrent_layers=true: each keeps its own CMA-ES state; one rollout holds both
+# populations), each from the MuJoCo C search's best candidate for the task's own starts
+# (results/t1_getup_c_search_2026-12-23/), at the curriculum file's budget (64 x 150 x 16),
+# resumable across device calls:
+#   bash results/t1_getups_gpu/run.sh SECONDS        (carry .whl and runs/t1_getups)
+# When both layers are learned, each is evaluated held out (64 scenarios, seed 20261215).
+# Everything goes to $OUT/t1_getups.tgz. EXTRA adds hydra overrides (e.g. preset=quick for a
+# CPU check).
+set -u
+end=$(( $(date +%s) + ${1:-560} ))
+cd "$(dirname "$0")/../.."
+root=${ROOT:-runs/t1_getups}
+C=results/t1_getup_c_search_2026-12-23
+mkdir -p "$root"
+export PYTHONUNBUFFERED=1 JAX_COMPILATION_CACHE_DIR=$PWD/$root/jaxcache
+nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader | tee "$OUT/card.txt"
+if [ "$(cat "$root/train.rc" 2>/dev/null)" != 0 ]; then
+  left=$(( end - $(date +%s) - 30 ))
+  t0=$(date +%s)
+  timeout -s TERM -k 30 "$left" python3 scripts/train.py curriculum=t1 \
+    "layers=[T1_GetUp_Front,T1_GetUp_Back]" concurrent_layers=true \
+    "init_params=[$C/t1_getup_front.taskstarts.best.txt,$C/t1_getup_back.taskstarts.best.txt]" \
+    checkpoint_every=10 progress=false tensorboard=false run_dir="$root/run" \
+    time_limit_s=$(( left - 20 )) ${EXTRA:-} >>"$root/train.log" 2>&1
+  echo $? >"$root/train.rc"  # time_limit_s stops with 0: learned only once the params exist
+  [ "$(cat "$root/train.rc")" = 0 ] && [ ! -s "$root/run/params/T1_GetUp_Back.txt" ] \
+    && echo stopped >"$root/train.rc"
+  echo "$(( $(date +%s) - t0 ))_s_this_call" >>"$root/train.time"
+  echo "== train rc=$(cat "$root/train.rc")"; tail -6 "$root/train.log"
+fi
+if [ "$(cat "$root/train.rc")" = 0 ]; then
+  for layer in T1_GetUp_Front T1_GetUp_Back; do
+    [ -s "$root/$layer.eval.json" ] && continue
+    left=$(( end - $(date +%s) - 10 ))
+    [ "$left" -lt 40 ] && break
+    timeout -s KILL "$left" python3 scripts/eval_layer.py --curriculum configs/curriculum/t1.yaml \
+      --layer "$layer" --scenarios 64 --seed 20261215 --params "$root/run/params/$layer.txt" \
+      --json >"$root/$layer.eval.json" 2>"$root/$layer.eval.err" || rm -f "$root/$layer.eval.json"
+    tail -c 300 "$root/$layer.eval.json" 2>/dev/null; echo
+  done
+fi
+tar czf "$OUT/t1_getups.tgz" "$root"
