@@ -91,6 +91,7 @@ def _getup(walk_share=1.0, push_share=0.0, **kw):
     return cur, tasks.make(layer.task, cur, layer, **opts)
 
 
+@pytest.mark.slow  # ~50 s cold on 2 cores; the default null-policy check draws one such start
 def test_the_task_samples_pushed_walking_states():
     cur, task = _getup()
     n = 64
