@@ -144,8 +144,7 @@ def test_walks_forward_in_mujoco_c(engines, robot):
     assert abs(s["dyaw"]) < 0.3, s
 
 
-# the K1 turn (25 s cold on 2 cores) runs under -m slow; the T1 turn by default
-@pytest.mark.parametrize("robot", ["T1", pytest.param("K1", marks=pytest.mark.slow)])
+@pytest.mark.parametrize("robot", ROBOTS)
 def test_turns_in_mujoco_c(engines, robot):
     s = _walk(engines, robot, (0.0, 0.0, 0.5), 200)
     assert s["upright"], s

@@ -62,7 +62,6 @@ def test_kick_and_getup_measures(t1):
 
 # --- MuJoCo C ------------------------------------------------------------------------------
 
-@pytest.mark.slow  # ~47 s cold on 2 cores
 def test_mujoco_c_walk_and_kick(t1, params):
     """A 100-cycle walk and the kick in MuJoCo C (docs/league.md: the walk's 500 cycles make
     1.21 m; the kick 9.30 m forward at 3 s, the robot falls)."""

@@ -69,9 +69,10 @@ def engine_stand_qpos(sim, eng, params) -> np.ndarray:
     s0 = eng.init()
     sen = WalkSensors(q=jnp.zeros(eng.n_joints), gyro=jnp.zeros(3),
                       accel=jnp.array([0.0, 0.0, 9.81]))
-    _, tgt = eng.step(params, s0, jnp.zeros(3), sen)
+    step = jitted_step(eng)  # the walk's own compiled step (eager, one step took ~4 s)
+    _, tgt = step(params, s0, jnp.zeros(3, jnp.float32), sen)
     # the COM feedback saw q = 0: iterate once from the targets themselves
-    _, tgt = eng.step(params, s0, jnp.zeros(3), sen.replace(q=tgt))
+    _, tgt = step(params, s0, jnp.zeros(3, jnp.float32), sen.replace(q=tgt))
     q = sim.d.qpos.copy()
     q[sim.J.qadr] = np.asarray(tgt, np.float64)
     feet, _ = legs_fk(eng.geom, jnp.asarray(np.asarray(tgt)[eng.leg_idx]))
