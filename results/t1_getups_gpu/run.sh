@@ -6,6 +6,8 @@
 # resumable across device calls:
 #   bash results/t1_getups_gpu/run.sh SECONDS        (carry .whl and runs/t1_getups)
 # When both layers are learned, each is evaluated held out (64 scenarios, seed 20261215).
+# EVERY (default 5) is the checkpoint interval in generations: the deadline is checked
+# between such epochs, so a call's time limit must hold the compile and one epoch.
 # Everything goes to $OUT/t1_getups.tgz. EXTRA adds hydra overrides (e.g. preset=quick for a
 # CPU check).
 set -u
@@ -22,7 +24,7 @@ if [ "$(cat "$root/train.rc" 2>/dev/null)" != 0 ]; then
   timeout -s TERM -k 30 "$left" python3 scripts/train.py curriculum=t1 \
     "layers=[T1_GetUp_Front,T1_GetUp_Back]" concurrent_layers=true \
     "init_params=[$C/t1_getup_front.taskstarts.best.txt,$C/t1_getup_back.taskstarts.best.txt]" \
-    checkpoint_every=10 progress=false tensorboard=false run_dir="$root/run" \
+    checkpoint_every=${EVERY:-5} progress=false tensorboard=false run_dir="$root/run" \
     time_limit_s=$(( left - 20 )) ${EXTRA:-} >>"$root/train.log" 2>&1
   echo $? >"$root/train.rc"  # time_limit_s stops with 0: learned only once the params exist
   [ "$(cat "$root/train.rc")" = 0 ] && [ ! -s "$root/run/params/T1_GetUp_Back.txt" ] \
