@@ -16,7 +16,7 @@ cd "$(dirname "$0")/../.."
 root=${ROOT:-runs/t1_getups}
 C=results/t1_getup_c_search_2026-12-23
 mkdir -p "$root"
-export PYTHONUNBUFFERED=1 JAX_COMPILATION_CACHE_DIR=$PWD/$root/jaxcache
+export PYTHONUNBUFFERED=1 JAX_COMPILATION_CACHE_DIR=$(realpath -m "$root")/jaxcache
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader | tee "$OUT/card.txt"
 if [ "$(cat "$root/train.rc" 2>/dev/null)" != 0 ]; then
   left=$(( end - $(date +%s) - 30 ))
