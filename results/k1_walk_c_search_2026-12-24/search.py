@@ -94,7 +94,8 @@ def search(args):
     base = walk.walk_param_dict("K1")
     x0 = np.array([base[k] for k in NAMES], np.float64)
     if args.start:
-        x0 = np.array(json.load(open(args.start))["mean"], np.float64)
+        with open(args.start) as f:
+            x0 = np.array(json.load(f)["mean"], np.float64)
     # search in scaled units: z = (x - x0) / SCALE
     strat = CMA_ES(population_size=args.pop, solution=jnp.zeros(len(NAMES)))
     sp = strat.default_params
@@ -122,17 +123,19 @@ def search(args):
                "best_so_far": best[0], "sigma": float(state.std), "s": round(time.time() - t0, 1)}
         log.append(row)
         print(json.dumps(row), flush=True)
-        json.dump({"names": NAMES, "best_fitness": best[0], "best": best[1].tolist(),
+        rec = {"names": NAMES, "best_fitness": best[0], "best": best[1].tolist(),
                    "best_info": best[2], "mean": np.clip(mean_x, LO, HI).tolist(),
                    "vx": args.vx, "cycles": args.cycles, "seed": args.seed, "turn": args.turn,
-                   "from": args.start, "sigma": args.sigma, "log": log},
-                  open(args.out, "w"), indent=1)
+               "from": args.start, "sigma": args.sigma, "log": log}
+        with open(args.out, "w") as fh:
+            json.dump(rec, fh, indent=1)
 
 
 def check(args):
     m, eng = build_model("K1"), walk.WalkEngine.for_robot("K1")
     base = walk.walk_param_dict("K1")
-    r = json.load(open(args.file))
+    with open(args.file) as f:
+        r = json.load(f)
     for which in ("best", "mean"):
         x = np.array(r[which])
         for vx in (args.vx, args.vx / 2, 0.0):
