@@ -117,10 +117,10 @@ def test_engine_for_robot_reads_the_description():
 
 # -- the closed loop in MuJoCo C ------------------------------------------------------------
 # robot: (cycles, command, the least forward distance (m), the torso's lowest height (m)).
-# Measured on 2026-12-24: T1 0.42 m in 4 s; K1 1.19 m (its set from the MuJoCo C search of
+# Measured on 2026-12-24: T1 0.42 m in 4 s; K1 1.21 m (its set from the MuJoCo C search of
 # results/k1_walk_c_search_2026-12-24).
 FORWARD = {"T1": (200, (0.3, 0.0, 0.0), 0.25, 0.5), "K1": (200, (0.3, 0.0, 0.0), 0.8, 0.4)}
-# the most a turn on the spot may drift (m): measured T1 0.12 m, K1 0.43 m (its forward set
+# the most a turn on the spot may drift (m): measured T1 0.12 m, K1 0.45 m (its forward set
 # swings the torso more)
 TURN_DRIFT = {"T1": 0.3, "K1": 0.5}
 Z_MIN = {"T1": 0.5, "K1": 0.4}  # stand: torso at 0.60 m (T1), 0.50 m (K1)
@@ -159,7 +159,7 @@ def test_turns_in_mujoco_c(engines, robot):
 @pytest.mark.parametrize("robot", sorted(FORWARD))
 def test_ten_seconds_forward(engines, robot):
     s = _walk(engines, robot, FORWARD[robot][1], 500)
-    assert s["upright"] and s["dx"] > 1.0, s  # measured 1.21 m (T1), 3.17 m (K1)
+    assert s["upright"] and s["dx"] > 1.0, s  # measured 1.21 m (T1), 3.21 m (K1)
     assert s["vx"] > 0.08, s
 
 

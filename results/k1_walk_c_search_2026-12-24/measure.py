@@ -10,7 +10,8 @@ from envs.booster.model import build_model
 m, eng = build_model("K1"), walk.WalkEngine.for_robot("K1")
 p = walk.load_walk_params("K1")
 for cmd, cycles in [((0.3, 0, 0), 500), ((0.15, 0, 0), 500), ((0.5, 0, 0), 250),
-                    ((0.0, 0, 0.5), 200), ((0.0, 0.2, 0), 250), ((0.0, -0.2, 0), 250),
+                    ((0.0, 0, 0.5), 200), ((0.0, 0, 0.5), 500), ((0.0, 0.2, 0), 250),
+                    ((0.0, -0.2, 0), 250), ((0.3, 0, 0), 200),
                     ((0.3, 0, 0.3), 250), ((-0.2, 0, 0), 250)]:
     s = bw.summary(bw.walk_in_c("K1", p, np.tile(cmd, (cycles, 1)), eng=eng, m=m), 0.4)
     print(f"request {cmd} {cycles * 0.02:.0f} s: " + ", ".join(
