@@ -118,6 +118,76 @@ def test_mjx_variant_puts_with_primitive_pairs_only(robot):
     assert build_model(robot, mjx=True, floor_contacts="feet", mjx_soles="box").npair == 2
 
 
+def _self_contacts(m, robot, n_poses=300, seed=0):
+    """{(geom, geom)} of the robot-robot contacts MuJoCo C finds over random joint poses
+    (uniform in the joint ranges, the torso high above the floor), and the count of
+    robot-floor contacts."""
+    from envs.booster.model import FLOOR, robot_colliders
+
+    rng = np.random.default_rng(seed)
+    d = mujoco.MjData(m)
+    qadr = m.jnt_qposadr[[m.joint(j).id for j in C.joints(robot)]]
+    lo, hi = m.jnt_range[[m.joint(j).id for j in C.joints(robot)]].T
+    own = set(robot_colliders(m))
+    floor = m.geom(FLOOR).id
+    pairs, on_floor = set(), 0
+    for k in range(n_poses):
+        d.qpos[:] = m.qpos0
+        d.qpos[qadr] = rng.uniform(lo, hi)
+        d.qpos[2] = 0.3 if k % 2 else 2.0  # every other pose low enough to touch the floor
+        mujoco.mj_forward(m, d)
+        for c in d.contact[:d.ncon]:
+            g = (int(c.geom1), int(c.geom2))
+            if floor in g:
+                on_floor += 1
+            elif set(g) <= own:
+                pairs.add(tuple(sorted(m.geom(i).name for i in g)))
+    return pairs, on_floor
+
+
+@pytest.mark.parametrize("robot", ROBOTS)
+def test_self_collision_pairs_are_mujoco_cs_and_mjx_gets_them(robot):
+    """``self_collision_pairs`` lists every robot-robot pair MuJoCo C collides (random poses:
+    none outside the list) and leaves out what C filters (a body and its parent, the
+    server's excludes); the MJX variant with ``self_collision=True`` adds exactly those
+    pairs, each with an MJX collision function (the K1's cylinder-box pairs have none: a
+    ValueError); the C model with ``self_collision=False`` keeps the floor and loses every
+    robot-robot contact."""
+    from mujoco import mjx
+    from mujoco.mjx._src.collision_driver import has_collision_fn
+    from mujoco.mjx._src.types import GeomType
+
+    from envs.booster.model import robot_colliders, self_collision_pairs
+
+    m = build_model(robot)
+    names = [m.geom(g).name for g in robot_colliders(m)]
+    listed = {tuple(sorted(p)) for p in self_collision_pairs(m, names)}
+    seen, _ = _self_contacts(m, robot)
+    assert len(seen) >= 10 and seen <= listed, sorted(seen - listed)
+    body = {n: int(m.geom(n).bodyid[0]) for n in names}
+    bodies = {tuple(sorted(m.body(body[n]).name for n in p)) for p in listed}
+    for i in range(m.nexclude):
+        sig = int(m.exclude_signature[i])
+        assert tuple(sorted((m.body(sig >> 16).name, m.body(sig & 0xFFFF).name))) not in bodies
+    for g in robot_colliders(m):  # no collider meets one on its parent body
+        parent = m.body_parentid[m.geom_bodyid[g]]
+        assert not any(body[n] == parent for p in listed if m.geom(g).name in p for n in p)
+
+    seen, on_floor = _self_contacts(build_model(robot, self_collision=False), robot)
+    assert seen == set() and on_floor > 0
+    if robot == "K1":  # cylinders against boxes: no MJX collision function
+        with pytest.raises(ValueError, match="K1: self_collision=True in MJX: MJX cannot"):
+            build_model(robot, mjx=True, self_collision=True)
+        return
+    plain = build_model(robot, mjx=True)
+    mm = build_model(robot, mjx=True, self_collision=True)
+    mjx.put_model(mm)
+    assert mm.npair == plain.npair + len(listed)
+    for i in range(plain.npair, mm.npair):
+        t = sorted((mm.geom_type[mm.pair_geom1[i]], mm.geom_type[mm.pair_geom2[i]]))
+        assert has_collision_fn(GeomType(t[0]), GeomType(t[1])), mm.pair(i).name
+
+
 @pytest.mark.parametrize("robot", ROBOTS)
 def test_mjx_sole_spheres_sit_inside_the_foot_box_on_its_sole(robot):
     """Four massless spheres per foot, inside the box, their lowest points on its sole: the

@@ -19,8 +19,12 @@ T1's excludes); the K1's six mesh colliders use the convex hulls of their meshes
 (data/K1/hulls.npz), which is all MuJoCo collides with. mjx=True (for MJX): the K1's mesh
 colliders become boxes of the hulls' bounding boxes; all contacts become explicit pairs
 robot collider - floor (`floor_contacts`: "all" or "feet") and robot collider - ball, plus
-ball - floor; no self-collision; no fluid forces unless `fluid=True` (MJX computes them as C
-does; the T1 kick task turns them on). docs/league.md lists what this changes.
+ball - floor; no self-collision unless `self_collision=True` (then every pair of robot
+colliders MuJoCo C would collide, `self_collision_pairs`: the T1 getup tasks turn it on);
+no fluid forces unless `fluid=True` (MJX computes them as C does; the T1 kick task turns
+them on). docs/league.md lists what this changes. `self_collision=False` on the MuJoCo C
+model removes the robot's self-collision there too (a diagnostic: what MJX without it
+misses).
 
 Foot soles in MJX (`mjx_soles`): MJX collides a box with a plane through a contact manifold
 that keeps only the corners within 1 mm of the deepest one, where MuJoCo C keeps every
@@ -60,6 +64,7 @@ class BuildOptions:
     ball_pos: tuple = (1.0, 0.0)  # ball start (x, y) on the floor
     fluid: bool | None = None  # the server's air (density 1.2, viscosity 2e-5); None: C only
     sensors: bool | None = None  # keep the server's sensors; None: C only
+    self_collision: bool | None = None  # robot colliders against each other; None: C only
 
 
 def _hull_bounds(vert: np.ndarray, scale) -> tuple[np.ndarray, np.ndarray]:
@@ -142,7 +147,9 @@ def build_model(robot: str = "T1", with_ball: bool = False, mjx: bool = False,
                             size=(27.5, 18.0, 0.05), rgba=(0.2, 0.6, 0.2, 1))
     if with_ball:
         _add_ball(spec, o.ball_pos)
+    self_collision = o.self_collision if o.self_collision is not None else not mjx
     if mjx:
+        own = _mjx_self_pairs(spec.compile(), colliders, robot) if self_collision else []
         for g in spec.geoms:
             g.contype = g.conaffinity = 0
         feet = FEET[robot]
@@ -158,6 +165,12 @@ def build_model(robot: str = "T1", with_ball: bool = False, mjx: bool = False,
                 spec.add_pair(name=f"{name}-ball", geomname1=name, geomname2=BALL)
         if with_ball:
             spec.add_pair(name="ball-floor", geomname1=BALL, geomname2=FLOOR)
+        for a, b in own:
+            spec.add_pair(name=f"{a}-{b}", geomname1=a, geomname2=b)
+    elif not self_collision:  # robot 1 / 2, everything else 3 / 3: never robot with robot
+        for g in spec.geoms:
+            if g.contype or g.conaffinity:
+                g.contype, g.conaffinity = (1, 2) if g.name in colliders else (3, 3)
     m = spec.compile()
     for p in spec.pairs:  # a <pair> does not mix its geoms' parameters: do it here
         _set_pair_params(p, m, m.geom(p.geomname1).id, m.geom(p.geomname2).id)
@@ -166,6 +179,48 @@ def build_model(robot: str = "T1", with_ball: bool = False, mjx: bool = False,
 
 
 SOLE_SPHERE = 0.005  # m: radius of the MJX sole spheres
+
+
+def _mjx_self_pairs(m: mujoco.MjModel, names, robot: str) -> list[tuple[str, str]]:
+    """``self_collision_pairs`` for the MJX variant; a ValueError naming the pairs MJX has
+    no collision function for (the K1's cylinders against boxes)."""
+    from mujoco.mjx._src.collision_driver import has_collision_fn
+    from mujoco.mjx._src.types import GeomType
+
+    pairs = self_collision_pairs(m, names)
+    bad = [f"{a}-{b}" for a, b in pairs if not has_collision_fn(
+        *sorted((GeomType(m.geom(a).type[0]), GeomType(m.geom(b).type[0]))))]
+    if bad:
+        raise ValueError(f"{robot}: self_collision=True in MJX: MJX cannot collide "
+                         f"{', '.join(bad[:4])}{' ...' if len(bad) > 4 else ''}")
+    return pairs
+
+
+def self_collision_pairs(m: mujoco.MjModel, names) -> list[tuple[str, str]]:
+    """The pairs of geoms ``names`` that MuJoCo C's collision filter lets collide in ``m``:
+    contype / conaffinity compatible, on different weld bodies, not a body and its parent
+    (unless the filterparent flag is off), not an excluded body pair."""
+    ids = sorted(m.geom(n).id for n in names)
+    weld = m.body_weldid
+    excluded = set(int(x) for x in m.exclude_signature[:m.nexclude])
+    filterparent = not m.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_FILTERPARENT
+    out = []
+    for i, g1 in enumerate(ids):
+        for g2 in ids[i + 1:]:
+            if not (m.geom_contype[g1] & m.geom_conaffinity[g2]
+                    or m.geom_contype[g2] & m.geom_conaffinity[g1]):
+                continue
+            b1, b2 = int(m.geom_bodyid[g1]), int(m.geom_bodyid[g2])
+            w1, w2 = int(weld[b1]), int(weld[b2])
+            if w1 == w2:
+                continue
+            p1, p2 = int(weld[m.body_parentid[w1]]), int(weld[m.body_parentid[w2]])
+            if filterparent and w1 and w2 and (w1 == p2 or w2 == p1):
+                continue
+            if (min(b1, b2) << 16) + max(b1, b2) in excluded:
+                continue
+            out.append((m.geom(g1).name, m.geom(g2).name))
+    return out
 
 
 def _sole_spheres(box) -> list[str]:

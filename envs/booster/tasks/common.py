@@ -68,7 +68,8 @@ def resolve_physics(physics) -> dict:
     if unknown:
         raise ValueError(f"unknown physics option(s) {unknown}; known: {known}")
     full = {k: v for k, v in dataclasses.asdict(BuildOptions()).items() if k in known}
-    full.update(iterations=4, ls_iterations=8, fluid=False, sensors=False)  # the MJX values
+    full.update(iterations=4, ls_iterations=8, fluid=False, sensors=False,  # the MJX values
+                self_collision=False)
     for key, value in physics.items():
         check_option_type(key, value, full[key])
     full.update(physics)
