@@ -54,8 +54,13 @@ def score(standing, start, window: float):
 class T1GetupConfig(common.T1TaskConfig):
     # MJX at its default 4 / 8 solver iterations loses a lying T1's state (non-finite, the
     # torso thrown to 1.7 m) in the back getup; at 20 / 20 it follows MuJoCo C (torso peak
-    # 0.88 m against 0.80 m, score -5.78 against -5.70: docs/league.md, the gap table)
-    PHYSICS_DEFAULTS: ClassVar[dict] = {"iterations": 20, "ls_iterations": 20}
+    # 0.88 m against 0.80 m, score -5.78 against -5.70: docs/league.md, the gap table).
+    # A getup folds the limbs against each other and the torso, and its throw flies through
+    # the server's air: without self-collision and air MJX's getups part from C's (a getup
+    # learned without them stood in no C replay; with them the C search's back candidate
+    # gets up at C's 2.12 s: docs/league.md, "The getups on a GPU")
+    PHYSICS_DEFAULTS: ClassVar[dict] = {"iterations": 20, "ls_iterations": 20,
+                                        "self_collision": True, "fluid": True}
     face_down: bool = True
     skill: str = "t1_getup_front"  # library skill (envs/skills/library/<skill>.skl)
     block: str = ""  # registry block of its parameters ("" = the skill's name)
