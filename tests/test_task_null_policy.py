@@ -7,9 +7,9 @@ failed kick) must instead at least start more often than the null policy.
 Loops over the registry, so a new task is checked without editing this file. One build and
 one compiled evaluator per task serve both policies (the policy is an input), 2 scenarios
 (getups: 3, one of each kind of start: placed lying, pushed, out of walking). The default
-suite checks one task of each primitive family and the walk course (tasks declared with the
-same config type share their builder: the six kicks, the two getups, the two walk courses);
-``-m slow`` checks the others, the behaviours, the dribble, the approach and the two-robot
+suite checks one task of the getup and the kick primitives (tasks declared with the same
+config type share their builder: the six kicks, the two getups); ``-m slow`` checks the
+others, the behaviours, the walk courses, the dribble, the approach and the two-robot
 kickoff (``SLOW_FAMILIES``: each compiles for over a minute on 2 cores).
 """
 import jax
@@ -36,10 +36,10 @@ def _family(name):
 
 # the first task of each family runs by default, the rest under -m slow; so do families
 # whose one task compiles for more than a minute on 2 cores (the two-robot kickoff ~150 s;
-# the behaviours and the walking-agent tasks 76-94 s each: with them the default suite ran
-# 21 min): the default suite checks the primitives' builders and the walk course's
+# the behaviours and the walking-agent tasks 76-105 s each: with them the default suite ran
+# 21 min, with the walk course 13.4 min): the default suite checks the primitives' builders
 SLOW_FAMILIES = {"KickoffBehaviorConfig", "GetupBehaviorConfig", "KickBehaviorConfig",
-                 "ApproachConfig", "DribbleConfig"}
+                 "ApproachConfig", "DribbleConfig", "WalkCourseConfig"}
 _FIRST = {}
 for _n in DECLARED:
     _FIRST.setdefault(_family(_n), _n)
@@ -74,7 +74,7 @@ def _covering_key(task, n):
 def test_every_family_has_a_default_null_policy_check():
     defaults = [c for c in NULL_CASES if isinstance(c, str)]
     assert {_family(n) for n in defaults} == {_family(n) for n in DECLARED} - SLOW_FAMILIES
-    assert len(defaults) == len({_family(n) for n in DECLARED} - SLOW_FAMILIES) == 3
+    assert len(defaults) == len({_family(n) for n in DECLARED} - SLOW_FAMILIES) == 2
 
 
 @pytest.mark.parametrize("task_id", NULL_CASES)
