@@ -9,7 +9,10 @@
 # wheels). Output: $OUT/walk_run.tgz.
 # The T1 getups are no longer here: 40 generations of results/t1_getups_gpu/run.sh learned
 # them in MJX only (in MuJoCo C they score the failure value; results/t1_getups_gpu/
-# README.md): their MJX model needs the limbs' self-collision first.
+# README.md). Their tasks now have self-collision and air in MJX; a new run needs a fresh
+# run folder (the old one's task identity differs) and first a GPU measurement of the
+# new model's cost (scripts/bench_layer.py --curriculum configs/curriculum/t1.yaml
+# --layer T1_GetUp_Back; 2-3 times the old per-step cost on the 2-core CPU).
 set -u
 end=$(( $(date +%s) + ${1:-560} ))
 here=$(cd "$(dirname "$0")/.." && pwd)
