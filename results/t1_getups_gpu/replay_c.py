@@ -3,17 +3,22 @@ MuJoCo C, against their start candidates, in the server's model and in model var
 each take one of the MJX model's differences, to find what the MJX learning exploited.
 
     python results/t1_getups_gpu/replay_c.py front|back [STARTS] [VARIANT ...]
+    RUN=runs/t1_getups/run python results/t1_getups_gpu/replay_c.py ...   (another run)
 
 STARTS as in results/t1_getup_c_search_2026-12-23/search.py (default task8:0: eight of the
 task's own pushed falls; rested8: the eight lie_down falls). VARIANTs (default: all):
   c            the server's model (MuJoCo C, what the league runs)
-  mjx          the MJX model (envs.booster.model mjx=True) at the task's 20 / 20 iterations
+  mjx          the MJX model (envs.booster.model mjx=True) at the task's 20 / 20 iterations,
+               as the 2026-12-24 run learned in (no self-collision, no air)
+  mjx_task     the getup tasks' MJX model today (T1GetupConfig.PHYSICS_DEFAULTS: with
+               self-collision and air)
   mjx_fluid    the MJX model with the server's air
   mjx_box      the MJX model with MJX's box soles instead of the sole spheres
   c_noself     the server's model without robot self-collision (the MJX model has none)
   c_noair      the server's model without air
 Candidates: the library skill, the start candidate (the C search's best for the task's
-starts, the run's init_params) and the run's stored values (the search mean).
+starts, the run's init_params) and the run's stored values (the search mean) from
+``$RUN/params`` (default: this folder's t1_getups, the 2026-12-24 run).
 """
 import os
 import sys
@@ -23,6 +28,7 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.join(HERE, "..", "..")
 SEARCH = os.path.join(ROOT, "results", "t1_getup_c_search_2026-12-23")
+RUN = os.environ.get("RUN", os.path.join(HERE, "t1_getups"))
 sys.path.insert(0, SEARCH)
 
 from search import make_starts, trial  # noqa: E402
@@ -55,6 +61,11 @@ def model(variant):
             if m.geom_contype[g] or m.geom_conaffinity[g]:
                 m.geom_contype[g], m.geom_conaffinity[g] = (2, 1) if g == floor else (1, 2)
         return m
+    if variant == "mjx_task":
+        from envs.booster.tasks.common import resolve_physics
+        from envs.booster.tasks.getup import T1GetupConfig
+
+        return build_model("T1", mjx=True, **resolve_physics(T1GetupConfig.PHYSICS_DEFAULTS))
     kw = dict(mjx=True, iterations=20, ls_iterations=20)
     if variant == "mjx_fluid":
         kw["fluid"] = True
@@ -70,15 +81,16 @@ def main():
     if face not in ("front", "back"):
         raise SystemExit("first argument: front or back")
     starts = sys.argv[2] if len(sys.argv) > 2 else "task8:0"
-    variants = sys.argv[3:] or ["c", "mjx", "mjx_fluid", "mjx_box", "c_noself", "c_noair"]
+    variants = sys.argv[3:] or ["c", "mjx", "mjx_fluid", "mjx_box", "c_noself", "c_noair",
+                                "mjx_task"]
     name = f"t1_getup_{face}"
     layer = f"T1_GetUp_{face.capitalize()}"
     sk = load_skill(name, robot="T1")
     cands = {"library": sk.defaults,
              "start": theta_from_file(sk, os.path.join(SEARCH, f"{name}.taskstarts.best.txt"),
                                       name),
-             "learned": theta_from_file(sk, os.path.join(HERE, "t1_getups", "params",
-                                                          f"{layer}.txt"), name)}
+             "learned": theta_from_file(sk, os.path.join(RUN, "params", f"{layer}.txt"),
+                                        name)}
     for v in variants:
         m = model(v)
         st = make_starts(m, face == "front", starts)

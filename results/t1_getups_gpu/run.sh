@@ -5,7 +5,9 @@
 # (results/t1_getup_c_search_2026-12-23/), at the curriculum file's budget (64 x 150 x 16),
 # resumable across device calls:
 #   bash results/t1_getups_gpu/run.sh SECONDS        (carry .whl and runs/t1_getups)
-# When both layers are learned, each is evaluated held out (64 scenarios, seed 20261215).
+# When both layers are learned, each is evaluated held out (64 scenarios, seed 20261215)
+# and replayed in MuJoCo C (replay_c.py: eight of the task's falls, the server's model and
+# the getup tasks' MJX model in C).
 # EVERY (default 5) is the checkpoint interval in generations: the deadline is checked
 # between such epochs, so a call's time limit must hold the compile and one epoch.
 # Everything goes to $OUT/t1_getups.tgz. EXTRA adds hydra overrides (e.g. preset=quick for a
@@ -41,6 +43,14 @@ if [ "$(cat "$root/train.rc")" = 0 ]; then
       --layer "$layer" --scenarios 64 --seed 20261215 --params "$root/run/params/$layer.txt" \
       --json >"$root/$layer.eval.json" 2>"$root/$layer.eval.err" || rm -f "$root/$layer.eval.json"
     tail -c 300 "$root/$layer.eval.json" 2>/dev/null; echo
+  done
+fi
+if [ -s "$root/T1_GetUp_Back.eval.json" ]; then  # the MuJoCo C replay (CPU, ~10 s a getup)
+  for face in front back; do
+    [ -s "$root/replay_c_$face.txt" ] && continue
+    RUN="$root/run" timeout 120 python3 results/t1_getups_gpu/replay_c.py "$face" task8:0 c mjx_task \
+      >"$root/replay_c_$face.txt" 2>&1 || mv "$root/replay_c_$face.txt" "$root/replay_c_$face.err"
+    cat "$root/replay_c_$face".*
   done
 fi
 tar czf "$OUT/t1_getups.tgz" "$root"
