@@ -136,6 +136,27 @@ def test_mjx_and_mujoco_c_walk(t1, params):
     assert abs(x["sideways"] - c["sideways"]) < 0.1
 
 
+@pytest.mark.slow
+def test_mjx_getup_follows_c_with_self_collision_and_air(t1, tmp_path):
+    """The back getup of the MuJoCo C search's candidate for the task's starts
+    (results/t1_getup_c_search_2026-12-23), placed lying: C gets it up at 2.12 s; MJX with
+    the getup tasks' self-collision and air at the same moment (measured 2.12 s), MJX
+    without them never (docs/league.md, "The getups on a GPU")."""
+    src = "results/t1_getup_c_search_2026-12-23/t1_getup_back.taskstarts.best.txt"
+    with open(src) as f:
+        lines = [ln.removeprefix("t1_getup_back.") for ln in f if not ln.startswith("#")]
+    (tmp_path / "t1_getup_back.params").write_text("".join(lines))
+    P = gap.load_params(str(tmp_path))
+    c = gap.measure("c", P, ("getup_back",))["getup_back"]
+    x = gap.measure("mjx", P, ("getup_back",))["getup_back"]
+    old = gap.measure("mjx", P, ("getup_back",),
+                      physics={"self_collision": False, "fluid": False})["getup_back"]
+    print(f"\ngetup back C {c}\nMJX {x}\nMJX before {old}")
+    assert c["getup_time"] == pytest.approx(2.12, abs=0.05)
+    assert x["getup_time"] is not None and abs(x["getup_time"] - c["getup_time"]) < 0.1
+    assert old["getup_time"] is None
+
+
 # --- the live server (slow) ----------------------------------------------------------------
 
 @pytest.fixture(scope="module")
