@@ -21,10 +21,12 @@ colliders become boxes of the hulls' bounding boxes; all contacts become explici
 robot collider - floor (`floor_contacts`: "all" or "feet") and robot collider - ball, plus
 ball - floor; no self-collision unless `self_collision=True` (then every pair of robot
 colliders MuJoCo C would collide, `self_collision_pairs`: the T1 getup tasks turn it on);
-no fluid forces unless `fluid=True` (MJX computes them as C does; the T1 kick task turns
-them on). docs/league.md lists what this changes. `self_collision=False` on the MuJoCo C
-model removes the robot's self-collision there too (a diagnostic: what MJX without it
-misses).
+no fluid forces unless `fluid=True` (MJX computes them as C does; the T1 kick and getup
+tasks turn them on). `mjx_max_contacts=N` keeps only the N deepest contacts of each
+contact dimension (MJX's `max_contact_points`: MJX computes and solves every pair's contact
+slots, touching or not; the T1 getup tasks' 120 slots cost twice a step's time).
+docs/league.md lists what this changes. `self_collision=False` on the MuJoCo C model
+removes the robot's self-collision there too (a diagnostic: what MJX without it misses).
 
 Foot soles in MJX (`mjx_soles`): MJX collides a box with a plane through a contact manifold
 that keeps only the corners within 1 mm of the deepest one, where MuJoCo C keeps every
@@ -65,6 +67,7 @@ class BuildOptions:
     fluid: bool | None = None  # the server's air (density 1.2, viscosity 2e-5); None: C only
     sensors: bool | None = None  # keep the server's sensors; None: C only
     self_collision: bool | None = None  # robot colliders against each other; None: C only
+    mjx_max_contacts: int = -1  # mjx only: keep the N deepest contacts per step (-1: all)
 
 
 def _hull_bounds(vert: np.ndarray, scale) -> tuple[np.ndarray, np.ndarray]:
@@ -131,6 +134,8 @@ def build_model(robot: str = "T1", with_ball: bool = False, mjx: bool = False,
         raise ValueError(f"floor_contacts must be 'all' or 'feet', not {o.floor_contacts!r}")
     if o.mjx_soles not in ("corners", "box"):
         raise ValueError(f"mjx_soles must be 'corners' or 'box', not {o.mjx_soles!r}")
+    if o.mjx_max_contacts == 0 or o.mjx_max_contacts < -1:
+        raise ValueError(f"mjx_max_contacts must be -1 (all) or >= 1, not {o.mjx_max_contacts}")
     spec = mujoco.MjSpec.from_file(str(assets.robot_xml(robot)))
     colliders = _edit_robot(spec, robot, mjx)
     spec.modelname = f"{robot}-{'mjx' if mjx else 'c'}"
@@ -167,6 +172,8 @@ def build_model(robot: str = "T1", with_ball: bool = False, mjx: bool = False,
             spec.add_pair(name="ball-floor", geomname1=BALL, geomname2=FLOOR)
         for a, b in own:
             spec.add_pair(name=f"{a}-{b}", geomname1=a, geomname2=b)
+        if o.mjx_max_contacts >= 0:
+            spec.add_numeric(name="max_contact_points", data=[o.mjx_max_contacts])
     elif not self_collision:  # robot 1 / 2, everything else 3 / 3: never robot with robot
         for g in spec.geoms:
             if g.contype or g.conaffinity:
@@ -202,7 +209,7 @@ def self_collision_pairs(m: mujoco.MjModel, names) -> list[tuple[str, str]]:
     (unless the filterparent flag is off), not an excluded body pair."""
     ids = sorted(m.geom(n).id for n in names)
     weld = m.body_weldid
-    excluded = set(int(x) for x in m.exclude_signature[:m.nexclude])
+    excluded = {int(x) for x in m.exclude_signature[:m.nexclude]}
     filterparent = not m.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_FILTERPARENT
     out = []
     for i, g1 in enumerate(ids):

@@ -31,11 +31,11 @@ SEARCH = os.path.join(ROOT, "results", "t1_getup_c_search_2026-12-23")
 RUN = os.environ.get("RUN", os.path.join(HERE, "t1_getups"))
 sys.path.insert(0, SEARCH)
 
-from search import make_starts, trial  # noqa: E402
+from search import make_starts, trial
 
-from envs.booster.model import build_model  # noqa: E402
-from envs.skills.compiler import load_skill  # noqa: E402
-from oll.params import read_param_file  # noqa: E402
+from envs.booster.model import build_model
+from envs.skills.compiler import load_skill
+from oll.params import read_param_file
 
 
 def theta_from_file(sk, path, block):
@@ -66,7 +66,7 @@ def model(variant):
         from envs.booster.tasks.getup import T1GetupConfig
 
         return build_model("T1", mjx=True, **resolve_physics(T1GetupConfig.PHYSICS_DEFAULTS))
-    kw = dict(mjx=True, iterations=20, ls_iterations=20)
+    kw = {"mjx": True, "iterations": 20, "ls_iterations": 20}
     if variant == "mjx_fluid":
         kw["fluid"] = True
     elif variant == "mjx_box":

@@ -58,9 +58,12 @@ class T1GetupConfig(common.T1TaskConfig):
     # A getup folds the limbs against each other and the torso, and its throw flies through
     # the server's air: without self-collision and air MJX's getups part from C's (a getup
     # learned without them stood in no C replay; with them the C search's back candidate
-    # gets up at C's 2.12 s: docs/league.md, "The getups on a GPU")
+    # gets up at C's 2.12 s: docs/league.md, "The getups on a GPU"). Of the 120 contact
+    # slots that brings, at most 15 were touching at a cycle's end in the getups' trials:
+    # keeping the 48 deepest halves a step's time
     PHYSICS_DEFAULTS: ClassVar[dict] = {"iterations": 20, "ls_iterations": 20,
-                                        "self_collision": True, "fluid": True}
+                                        "self_collision": True, "fluid": True,
+                                        "mjx_max_contacts": 48}
     face_down: bool = True
     skill: str = "t1_getup_front"  # library skill (envs/skills/library/<skill>.skl)
     block: str = ""  # registry block of its parameters ("" = the skill's name)
