@@ -111,15 +111,15 @@ def test_bad_place_in_the_library_call(params):
 @pytest.mark.slow
 def test_mjx_and_mujoco_c_kick(t1, params):
     """The same start (the ballpose, 10 cycles standing) in both: the ball goes forward as
-    far within 5 % (measured with the kick task's air: MJX 9.16 m, C 9.30 m; 11.86 m in MJX
-    without it) and stays within 2.5 m of C's sideways (MJX 0.07 m left, C 1.38 m left):
-    the sideways travel is the kick's gap left (docs/league.md)."""
+    far within 5 % (measured with the kick task's air and self-collision: MJX 9.52 m, C
+    9.30 m; 11.86 m in MJX without the air) and sideways within 0.5 m of C's (MJX 1.19 m
+    left, C 1.38 m left; 0.07 m in MJX without self-collision: docs/league.md)."""
     c = gap.measure("c", params, ("kick",))["kick"]
     x = gap.measure("mjx", params, ("kick",))["kick"]
     print(f"\nkick C {c}\nkick MJX {x}")
     assert x["ball_forward"] == pytest.approx(c["ball_forward"], rel=0.05)
     assert x["fell"] == c["fell"] and x["standing_at_end"] == c["standing_at_end"]
-    assert abs(x["ball_sideways"] - c["ball_sideways"]) < 2.5  # the measured gap: 1.3 m
+    assert abs(x["ball_sideways"] - c["ball_sideways"]) < 0.5  # the measured gap: 0.19 m
 
 
 @pytest.mark.slow

@@ -55,8 +55,12 @@ def score(rec, ball0, skill_start, radius: float, fall_penalty: float):
 class T1KickConfig(common.T1TaskConfig):
     # the server's air (MuJoCo's inertia-model fluid forces, density 1.2): without it the
     # kicked ball rolls 28-46 % further in 3 s (6-10 m/s), and the library kick sent it 11.9 m
-    # in MJX against 9.3 m in MuJoCo C; with it 9.2 m (docs/league.md, the gap table)
-    PHYSICS_DEFAULTS: ClassVar[dict] = {"fluid": True}
+    # in MJX against 9.3 m in MuJoCo C; with it 9.2 m (docs/league.md, the gap table).
+    # Self-collision: the kicking leg brushes the standing one; without it the ball went
+    # 0.07 m sideways in MJX against C's 1.38 m, with it 1.19 m (the same table); the 48
+    # deepest contacts kept, as in the getups
+    PHYSICS_DEFAULTS: ClassVar[dict] = {"fluid": True, "self_collision": True,
+                                        "mjx_max_contacts": 48}
     skill: str = "t1_kick"
     block: str = ""  # registry block of the keyframe parameters ("" = the skill's name)
     pos_block: str = ""  # of the ballpose offsets ("" = block + "_pos")
