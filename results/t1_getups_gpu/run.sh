@@ -4,7 +4,7 @@
 # populations), each from the MuJoCo C search's best candidate for the task's own starts
 # (results/t1_getup_c_search_2026-12-23/), at the curriculum file's budget (64 x 150 x 16),
 # resumable across device calls:
-#   bash results/t1_getups_gpu/run.sh SECONDS        (carry .whl and runs/t1_getups)
+#   bash results/t1_getups_gpu/run.sh SECONDS        (carry .whl and runs/t1_getups_sc)
 # When both layers are learned, each is evaluated held out (64 scenarios, seed 20261215)
 # and replayed in MuJoCo C (replay_c.py: eight of the task's falls, the server's model and
 # the getup tasks' MJX model in C).
@@ -15,7 +15,7 @@
 set -u
 end=$(( $(date +%s) + ${1:-560} ))
 cd "$(dirname "$0")/../.."
-root=${ROOT:-runs/t1_getups}
+root=${ROOT:-runs/t1_getups_sc}  # _sc: the tasks with self-collision and air (2026-12-24)
 C=results/t1_getup_c_search_2026-12-23
 mkdir -p "$root"
 export PYTHONUNBUFFERED=1 JAX_COMPILATION_CACHE_DIR=$(realpath -m "$root")/jaxcache
