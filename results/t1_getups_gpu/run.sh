@@ -11,7 +11,7 @@
 # EVERY (default 5) is the checkpoint interval in generations: the deadline is checked
 # between such epochs, so a call's time limit must hold the compile and one epoch.
 # Everything goes to $OUT/t1_getups.tgz. EXTRA adds hydra overrides (e.g. preset=quick for a
-# CPU check).
+# CPU check, with SCEN=4 held-out scenarios instead of 64).
 set -u
 end=$(( $(date +%s) + ${1:-560} ))
 cd "$(dirname "$0")/../.."
@@ -40,7 +40,7 @@ if [ "$(cat "$root/train.rc")" = 0 ]; then
     left=$(( end - $(date +%s) - 10 ))
     [ "$left" -lt 40 ] && break
     timeout -s KILL "$left" python3 scripts/eval_layer.py --curriculum configs/curriculum/t1.yaml \
-      --layer "$layer" --scenarios 64 --seed 20261215 --params "$root/run/params/$layer.txt" \
+      --layer "$layer" --scenarios "${SCEN:-64}" --seed 20261215 --params "$root/run/params/$layer.txt" \
       --json >"$root/$layer.eval.json" 2>"$root/$layer.eval.err" || rm -f "$root/$layer.eval.json"
     tail -c 300 "$root/$layer.eval.json" 2>/dev/null; echo
   done
