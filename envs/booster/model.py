@@ -20,7 +20,8 @@ T1's excludes); the K1's six mesh colliders use the convex hulls of their meshes
 colliders become boxes of the hulls' bounding boxes; all contacts become explicit pairs
 robot collider - floor (`floor_contacts`: "all" or "feet") and robot collider - ball, plus
 ball - floor; no self-collision unless `self_collision=True` (then every pair of robot
-colliders MuJoCo C would collide, `self_collision_pairs`: the T1 getup tasks turn it on);
+colliders MuJoCo C would collide, `self_collision_pairs`: the T1 getup and kick tasks turn
+it on);
 no fluid forces unless `fluid=True` (MJX computes them as C does; the T1 kick and getup
 tasks turn them on). `mjx_max_contacts=N` keeps only the N deepest contacts of each
 contact dimension (MJX's `max_contact_points`: MJX computes and solves every pair's contact
@@ -67,7 +68,7 @@ class BuildOptions:
     fluid: bool | None = None  # the server's air (density 1.2, viscosity 2e-5); None: C only
     sensors: bool | None = None  # keep the server's sensors; None: C only
     self_collision: bool | None = None  # robot colliders against each other; None: C only
-    mjx_max_contacts: int = -1  # mjx only: keep the N deepest contacts per step (-1: all)
+    mjx_max_contacts: int = -1  # mjx only: the N deepest contacts per condim kept (-1: all)
 
 
 def _hull_bounds(vert: np.ndarray, scale) -> tuple[np.ndarray, np.ndarray]:
