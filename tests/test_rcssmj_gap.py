@@ -140,8 +140,10 @@ def test_mjx_and_mujoco_c_walk(t1, params):
 def test_mjx_getup_follows_c_with_self_collision_and_air(t1, tmp_path):
     """The back getup of the MuJoCo C search's candidate for the task's starts
     (results/t1_getup_c_search_2026-12-23), placed lying: C gets it up at 2.12 s; MJX with
-    the getup tasks' self-collision and air at the same moment (measured 2.12 s), MJX
-    without them never (docs/league.md, "The getups on a GPU")."""
+    the getup tasks' self-collision, air and 30 line-search iterations at the same moment
+    and keeps it up about as long (measured: 2.12 s, task score -2.50 against C's -2.10;
+    -4.90 at 20 line-search iterations), MJX without self-collision and air never
+    (docs/league.md, "The getups on a GPU")."""
     src = "results/t1_getup_c_search_2026-12-23/t1_getup_back.taskstarts.best.txt"
     with open(src) as f:
         lines = [ln.removeprefix("t1_getup_back.") for ln in f if not ln.startswith("#")]
@@ -154,6 +156,7 @@ def test_mjx_getup_follows_c_with_self_collision_and_air(t1, tmp_path):
     print(f"\ngetup back C {c}\nMJX {x}\nMJX before {old}")
     assert c["getup_time"] == pytest.approx(2.12, abs=0.05)
     assert x["getup_time"] is not None and abs(x["getup_time"] - c["getup_time"]) < 0.1
+    assert abs(x["task_score"] - c["task_score"]) < 1.0
     assert old["getup_time"] is None
 
 

@@ -59,9 +59,11 @@ class T1GetupConfig(common.T1TaskConfig):
     # the server's air: without self-collision and air MJX's getups part from C's (a getup
     # learned without them stood in no C replay; with them the C search's back candidate
     # gets up at C's 2.12 s: docs/league.md, "The getups on a GPU"). Of the 120 contact
-    # slots that brings, at most 15 were touching at a cycle's end in the getups' trials:
-    # keeping the 48 deepest halves a step's time
-    PHYSICS_DEFAULTS: ClassVar[dict] = {"iterations": 20, "ls_iterations": 20,
+    # slots that brings, at most 16 were touching at a cycle's end in the getups' trials:
+    # keeping the 48 deepest halves a step's time. 30 line-search iterations: at 20 the C
+    # search's back candidate fell back after getting up (task score -4.90 against C's
+    # -2.10), at 30 it stays up as at C's 100 / 50 (-2.50)
+    PHYSICS_DEFAULTS: ClassVar[dict] = {"iterations": 20, "ls_iterations": 30,
                                         "self_collision": True, "fluid": True,
                                         "mjx_max_contacts": 48}
     face_down: bool = True
