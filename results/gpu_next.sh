@@ -2,11 +2,12 @@
 # The GPU work still open after 2026-12-24 (night), in priority order, for one device call:
 #   bash results/gpu_next.sh SECONDS        (carry .whl, runs/t1_getups_sc, runs/walk_ball)
 # 1. The T1 getups (issue 20 needs one learned on a GPU): both layers side by side
-#    (results/t1_getups_gpu/run.sh), now with self-collision and air in their MJX model,
+#    (results/t1_getups_gpu/run.sh), now with self-collision, air and 20 / 30 solver
+#    iterations in their MJX model,
 #    in a fresh run folder runs/t1_getups_sc (the 40-generation run of 2026-12-24 learned
 #    in the old model, which MuJoCo C does not confirm). Its cost per generation on a GPU is
 #    not measured (the old model: 19.4 s on an H100; on the 2-core CPU a step of 64 lying
-#    worlds takes 42 ms against the old 24-29 ms). It ends with held-out evaluations and a
+#    worlds takes 74 ms against the old 24-29 ms). It ends with held-out evaluations and a
 #    MuJoCo C replay.
 # 2. With the time left, the ball walk layers (issue 16's PositionToDribble, then
 #    ApproachToKick) in runs/walk_ball, set up once from the committed run (generation 30):
