@@ -181,12 +181,12 @@ def test_self_collision_pairs_are_mujoco_cs_and_mjx_gets_them(robot):
         return
     plain = build_model(robot, mjx=True)
     mm = build_model(robot, mjx=True, self_collision=True)
-    mjx.put_model(mm)
+    mx = mjx.put_model(mm)
     assert mm.npair == plain.npair + len(listed)
     for i in range(plain.npair, mm.npair):
         t = sorted((mm.geom_type[mm.pair_geom1[i]], mm.geom_type[mm.pair_geom2[i]]))
         assert has_collision_fn(GeomType(t[0]), GeomType(t[1])), mm.pair(i).name
-    slots = mjx.make_data(mjx.put_model(mm))._impl.contact.dist.shape[0]
+    slots = mjx.make_data(mx)._impl.contact.dist.shape[0]
     capped = build_model(robot, mjx=True, self_collision=True, mjx_max_contacts=slots // 3)
     assert mjx.make_data(mjx.put_model(capped))._impl.contact.dist.shape[0] == slots // 3
 

@@ -55,12 +55,7 @@ def model(variant):
     if variant == "c_noair":
         return build_model("T1", fluid=False)
     if variant == "c_noself":
-        m = build_model("T1")
-        floor = m.geom("floor").id
-        for g in range(m.ngeom):  # robot 1/2, floor 2/1: the floor only, never each other
-            if m.geom_contype[g] or m.geom_conaffinity[g]:
-                m.geom_contype[g], m.geom_conaffinity[g] = (2, 1) if g == floor else (1, 2)
-        return m
+        return build_model("T1", self_collision=False)
     if variant == "mjx_task":
         from envs.booster.tasks.common import resolve_physics
         from envs.booster.tasks.getup import T1GetupConfig
