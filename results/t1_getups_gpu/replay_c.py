@@ -4,6 +4,7 @@ each take one of the MJX model's differences, to find what the MJX learning expl
 
     python results/t1_getups_gpu/replay_c.py front|back [STARTS] [VARIANT ...]
     RUN=runs/t1_getups/run python results/t1_getups_gpu/replay_c.py ...   (another run)
+    LEARNED=a.txt,b.txt python results/t1_getups_gpu/replay_c.py ...   (other learned values)
 
 STARTS as in results/t1_getup_c_search_2026-12-23/search.py (default task8:0: eight of the
 task's own pushed falls; rested8: the eight lie_down falls). VARIANTs (default: all):
@@ -12,13 +13,17 @@ task's own pushed falls; rested8: the eight lie_down falls). VARIANTs (default: 
                as the 2026-12-24 run learned in (no self-collision, no air)
   mjx_task     the getup tasks' MJX model today (T1GetupConfig.PHYSICS_DEFAULTS: with
                self-collision and air)
+  mjx_task_box the getup tasks' MJX model with box soles instead of the sole spheres
+  mjx_task_it  the getup tasks' MJX model at C's 100 / 50 iterations
   mjx_fluid    the MJX model with the server's air
   mjx_box      the MJX model with MJX's box soles instead of the sole spheres
   c_noself     the server's model without robot self-collision (the MJX model has none)
   c_noair      the server's model without air
 Candidates: the library skill, the start candidate (the C search's best for the task's
 starts, the run's init_params) and the run's stored values (the search mean) from
-``$RUN/params`` (default: this folder's t1_getups, the 2026-12-24 run).
+``$RUN/params`` (default: this folder's t1_getups, the 2026-12-24 run), or instead the
+parameter files that LEARNED lists (e.g. an unfinished run's scripts/export_run.py files),
+each named by its file name.
 """
 import os
 import sys
@@ -56,11 +61,18 @@ def model(variant):
         return build_model("T1", fluid=False)
     if variant == "c_noself":
         return build_model("T1", self_collision=False)
-    if variant == "mjx_task":
+    if variant.startswith("mjx_task"):
         from envs.booster.tasks.common import resolve_physics
         from envs.booster.tasks.getup import T1GetupConfig
 
-        return build_model("T1", mjx=True, **resolve_physics(T1GetupConfig.PHYSICS_DEFAULTS))
+        kw = resolve_physics(T1GetupConfig.PHYSICS_DEFAULTS)
+        if variant == "mjx_task_box":
+            kw["mjx_soles"] = "box"
+        elif variant == "mjx_task_it":
+            kw["iterations"], kw["ls_iterations"] = 100, 50
+        elif variant != "mjx_task":
+            raise ValueError(f"unknown variant {variant!r}")
+        return build_model("T1", mjx=True, **kw)
     kw = {"mjx": True, "iterations": 20, "ls_iterations": 20}
     if variant == "mjx_fluid":
         kw["fluid"] = True
@@ -83,9 +95,11 @@ def main():
     sk = load_skill(name, robot="T1")
     cands = {"library": sk.defaults,
              "start": theta_from_file(sk, os.path.join(SEARCH, f"{name}.taskstarts.best.txt"),
-                                      name),
-             "learned": theta_from_file(sk, os.path.join(RUN, "params", f"{layer}.txt"),
-                                        name)}
+                                      name)}
+    learned = [f for f in os.environ.get("LEARNED", "").split(",") if f]
+    for f in learned or [os.path.join(RUN, "params", f"{layer}.txt")]:
+        label = os.path.basename(f).removesuffix(".txt") if learned else "learned"
+        cands[label] = theta_from_file(sk, f, name)
     for v in variants:
         m = model(v)
         st = make_starts(m, face == "front", starts)
