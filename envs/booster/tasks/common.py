@@ -47,12 +47,21 @@ GRAVITY = 9.81
 class T1TaskConfig:
     """What every T1 task's config has: physics options (``envs.booster.model.BuildOptions``
     overrides, e.g. ``{"iterations": 2}``), completed by ``resolve()`` over the family's own
-    ``PHYSICS_DEFAULTS`` (the getups need more solver iterations than the MJX default)."""
+    ``PHYSICS_DEFAULTS`` (the getups need more solver iterations than the MJX default), and
+    the model's randomisation per scenario (``perturbed_model``; 0: the model as built)."""
 
     PHYSICS_DEFAULTS: ClassVar[dict] = {}
+    # options added after runs were recorded without them: the value that ran before
+    LEGACY_OPTIONS: ClassVar[dict] = {"friction_noise": 0.0, "mass_noise": 0.0}
     physics: dict = dataclasses.field(default_factory=dict)
+    friction_noise: float = 0.0  # every contact's sliding friction x uniform 1 +- this
+    mass_noise: float = 0.0  # the torso's mass and inertia x uniform 1 +- this
 
     def resolve(self):
+        for name in ("friction_noise", "mass_noise"):
+            v = getattr(self, name)
+            if not 0.0 <= v < 1.0:
+                raise ValueError(f"{name} must be in [0, 1), got {v}")
         return dataclasses.replace(
             self, physics=resolve_physics({**self.PHYSICS_DEFAULTS, **dict(self.physics or {})}))
 
@@ -169,6 +178,33 @@ def rollout(mx, L: Layout, d0, policy, ps0, n_cycles: int, record):
 
     (_, ps), rec = jax.lax.scan(body, (d0, ps0), None, length=n_cycles)
     return rec, ps
+
+
+def perturbed_model(mx, L: Layout, key, friction_noise: float, mass_noise: float):
+    """One scenario's model (domain randomisation): every contact's sliding friction (the
+    geoms' and the explicit pairs', which MJX's contacts use) scaled by one factor drawn
+    uniform in 1 +- ``friction_noise``, the torso's mass and inertia by one in 1 +-
+    ``mass_noise``. ``mx`` itself where both are 0, so a task without it draws nothing.
+    Derived constants (``body_invweight0``, which scales the contacts' softness) stay the
+    built model's. Why: a getup tuned on one model flips between standing and falling
+    under 5 % of friction or 2 % of torso mass in MuJoCo C (docs/league.md)."""
+    if not friction_noise and not mass_noise:
+        return mx
+    kf, km = jax.random.split(key)
+    f = jax.random.uniform(kf, (), minval=1.0 - friction_noise, maxval=1.0 + friction_noise)
+    s = jax.random.uniform(km, (), minval=1.0 - mass_noise, maxval=1.0 + mass_noise)
+    return mx.replace(
+        geom_friction=mx.geom_friction.at[:, 0].multiply(f),
+        pair_friction=mx.pair_friction.at[:, :2].multiply(f),
+        body_mass=mx.body_mass.at[L.torso].multiply(s),
+        body_inertia=mx.body_inertia.at[L.torso].multiply(s))
+
+
+def scenario_model(mx, L: Layout, key, cfg: T1TaskConfig):
+    """``perturbed_model`` with ``cfg``'s noise, drawn from a key folded from the scenario's
+    (its start's draws stay what they were without randomisation)."""
+    return perturbed_model(mx, L, jax.random.fold_in(key, 0x4D4F44),
+                           cfg.friction_noise, cfg.mass_noise)
 
 
 def forward(mx, qpos, qvel=None):

@@ -66,6 +66,11 @@ class T1GetupConfig(common.T1TaskConfig):
     PHYSICS_DEFAULTS: ClassVar[dict] = {"iterations": 20, "ls_iterations": 30,
                                         "self_collision": True, "fluid": True,
                                         "mjx_max_contacts": 48}
+    # each scenario's model randomised (common.perturbed_model): in MuJoCo C a getup
+    # tuned on the server's model flips between standing and falling on 5-8 of 32 falls
+    # under 5 % more or less friction or 2 % more torso mass (docs/league.md)
+    friction_noise: float = 0.1
+    mass_noise: float = 0.05
     face_down: bool = True
     skill: str = "t1_getup_front"  # library skill (envs/skills/library/<skill>.skl)
     block: str = ""  # registry block of its parameters ("" = the skill's name)
@@ -162,12 +167,13 @@ def build_getup(curriculum, layer, cfg: T1GetupConfig):
 
     def one(theta, key, run):
         q, v = sample_start(key)
+        mxs = common.scenario_model(mx, L, key, cfg)
         th = theta[sl]
         ps = {"cycle": jnp.int32(0), "started": jnp.bool_(False), "run": run,
               "skill": engine.init(sk, th, stand), "theta": th, "start": jnp.int32(n_fall),
               "lying": jnp.bool_(False)}
-        d0 = common.forward(mx, q, v)
-        rec, ps = common.rollout(mx, L, d0, policy, ps, n_cycles, record)
+        d0 = common.forward(mxs, q, v)
+        rec, ps = common.rollout(mxs, L, d0, policy, ps, n_cycles, record)
         start = jnp.where(ps["lying"], ps["start"] * common.CYCLE, -1.0)
         f, mm = score(common.standing(rec), start, cfg.window)
         return f, {"time_not_standing": mm["time_not_standing"],

@@ -153,7 +153,8 @@ def build_kick(curriculum, layer, cfg: T1KickConfig):
 
     def one(theta, key, run):
         q, _ = sample_start(theta, key)
-        d0 = common.forward(mx, q)
+        mxs = common.scenario_model(mx, L, key, cfg)
+        d0 = common.forward(mxs, q)
         th = skill_theta(theta)
         ps = {"cycle": jnp.int32(0), "run": run, "theta": th,
               "skill": engine.init(sk, th, stand)}
@@ -162,7 +163,7 @@ def build_kick(curriculum, layer, cfg: T1KickConfig):
             return dict(common.body_record(obs), ball=obs.ball, ball_vel=obs.ball_vel,
                         ball_gap=gap(d.geom_xpos, d.geom_xmat, obs.ball))
 
-        rec, _ = common.rollout(mx, L, d0, policy, ps, n_cycles, record)
+        rec, _ = common.rollout(mxs, L, d0, policy, ps, n_cycles, record)
         start_gap = gap_at(q)
         f, mm = score(rec, ball0, n_settle * common.CYCLE, gap.radius, cfg.fall_penalty)
         f = jnp.where(start_gap < measure.START_CLEARANCE, FAILURE, f)  # never, by the sampler

@@ -154,7 +154,8 @@ def build_walk(curriculum, layer, cfg: T1WalkConfig):
         q0 = common.place(q0, L, xy, yaw)
         ps = {"cycle": jnp.int32(0), "run": run, "params": params, "walk": eng.init(),
               "target": target, "hold": hold}
-        rec, _ = common.rollout(mx, L, common.forward(mx, q0), policy, ps, n_cycles, record)
+        mxs = common.scenario_model(mx, L, key, cfg)
+        rec, _ = common.rollout(mxs, L, common.forward(mxs, q0), policy, ps, n_cycles, record)
         # the torso's start xy (the root's xy is the torso's: place() moves the free joint)
         f, mm = score(rec, xy, target, cfg.min_progress, cfg.fall_penalty)
         walked = jnp.maximum(mm["end"] - n_settle + 1, 1) * common.CYCLE
