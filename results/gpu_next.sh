@@ -1,25 +1,30 @@
 #!/usr/bin/env bash
-# The GPU work still open after 2026-12-24 (night), in priority order, for one device call:
-#   bash results/gpu_next.sh SECONDS        (carry .whl, runs/t1_getups_sc, runs/walk_ball)
-# 1. The T1 getups (issue 20 needs one learned on a GPU): both layers side by side
-#    (results/t1_getups_gpu/run.sh), now with self-collision, air and 20 / 30 solver
-#    iterations in their MJX model,
-#    in a fresh run folder runs/t1_getups_sc (the 40-generation run of 2026-12-24 learned
-#    in the old model, which MuJoCo C does not confirm). Its cost per generation on a GPU is
-#    not measured (the old model: 19.4 s on an H100; on the 2-core CPU a step of 64 lying
-#    worlds takes 74 ms against the old 24-29 ms). It ends with held-out evaluations and a
-#    MuJoCo C replay.
+# The GPU work still open after 2026-12-25, in priority order, for one device call:
+#   bash results/gpu_next.sh SECONDS        (carry .whl; on a fresh machine also
+#                                            runs/t1_getup_back_dr, runs/walk_ball)
+# 1. The T1 back getup (issue 20 needs one learned on a GPU that stands in MuJoCo C), alone
+#    (FACES=back: 14.7 s a generation of 64 x 16 worlds on an H100 with the getup tasks'
+#    self-collision, air and 20 / 30 iterations), now with the tasks' model randomisation
+#    (friction +-10 %, torso mass +-5 % per scenario), in a fresh run folder
+#    runs/t1_getup_back_dr, cut to 75 generations so that one session's device time ends
+#    it (about 1,100 s of generations; the deadline stops a call after a checkpoint and the
+#    next call resumes). It ends with the held-out evaluation and the MuJoCo C replay; the
+#    robust C score is results/t1_getups_gpu/sensitivity_c.py (CPU, 5 models x 32 falls).
+#    The 2026-12-25 run without randomisation (results/t1_getups_gpu/t1_getup_back_sc)
+#    learned in MJX (-5.68 -> -3.55 best) but not in the server's model.
 # 2. With the time left, the ball walk layers (issue 16's PositionToDribble, then
 #    ApproachToKick) in runs/walk_ball, set up once from the committed run (generation 30):
 #    cp -r results/walk_runs/ball_h200_2026-12-24/walk_ball runs/walk_ball
-# Each step stops at its time limit after a checkpoint and resumes in the next call (carry
-# the run folders back, without their jaxcache when the carry is tight: 64 MiB with the
-# ~38 MB of wheels). Outputs: $OUT/t1_getups.tgz, $OUT/walk_run.tgz.
+# Each step stops at its time limit after a checkpoint and resumes in the next call: on a
+# warm machine the run folders stay there (carry only .whl); on a fresh one carry them
+# back (without their jaxcache when the carry is tight: 64 MiB with the ~38 MB of wheels).
+# Outputs: $OUT/t1_getups.tgz, $OUT/t1_jaxcache.tgz, $OUT/walk_run.tgz.
 set -u
 end=$(( $(date +%s) + ${1:-560} ))
 here=$(cd "$(dirname "$0")/.." && pwd)
 cd "$here"
-bash results/t1_getups_gpu/run.sh $(( end - $(date +%s) ))
+FACES=back EVERY=2 ROOT=runs/t1_getup_back_dr EXTRA="budget.generations=75" \
+  bash results/t1_getups_gpu/run.sh $(( end - $(date +%s) ))
 left=$(( end - $(date +%s) ))
 if [ "$left" -gt 200 ]; then
   [ -d runs/walk_ball ] || { echo "runs/walk_ball: not set up (see this file's header)" >&2; exit 2; }
