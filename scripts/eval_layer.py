@@ -14,6 +14,10 @@ evaluates a walk layer on the held-out course, one scenario per leg).
 ``--policy stand`` evaluates the null policy instead of the skills (hold the start pose,
 run no skill): every scenario must score the task's failure value (printed as ``failure``),
 or the task has a loophole. Both policies share one compiled evaluator.
+
+``--mujoco-c`` also replays the same scenarios (keys, starts, model draws) in MuJoCo C for
+tasks that have such a replay (the T1 getups, ``envs.booster.tasks.replay.getup_task``):
+each candidate's ``mujoco_c`` entry holds the same keys plus ``per_scenario`` fitness.
 """
 import argparse
 import contextlib
@@ -41,6 +45,9 @@ def main(argv=None):
                    help="skill: the parameter vectors' skills; stand: the null policy")
     p.add_argument("--task-packages", default=None, metavar="PKG,PKG",
                    help="packages that register the tasks (default: oll.tasks.TASK_PACKAGES)")
+    p.add_argument("--mujoco-c", action="store_true",
+                   help="also replay the same scenarios in MuJoCo C, trial for trial (tasks "
+                        "with a C replay: the T1 getups)")
     p.add_argument("--json", action="store_true")
     a = p.parse_args(argv)
     from oll.tasks import TaskError, set_task_packages
@@ -66,6 +73,8 @@ def main(argv=None):
         thetas["learned"] = reg.read_param_files(a.params)
     if a.policy == "stand" and "failure" not in task.info:
         raise SystemExit(f"error: task {layer.task!r} has no null policy")
+    if a.mujoco_c and "replay_c" not in task.info:
+        raise SystemExit(f"error: --mujoco-c: task {layer.task!r} has no MuJoCo C replay")
     if "failure" in task.info:
         ev = jax.jit(jax.vmap(task.evaluate, in_axes=(0, None, None)))
         args = (jnp.asarray(a.policy == "skill"),)
@@ -81,6 +90,9 @@ def main(argv=None):
            "device": str(jax.devices()[0].device_kind), "seconds": time.perf_counter() - t0}
     for i, name in enumerate(thetas):
         out[name] = {"fitness": float(f[i]), **{k: float(np.asarray(v)[i]) for k, v in m.items()}}
+        if a.mujoco_c:  # the same keys, starts and model draws, simulated in MuJoCo C
+            out[name]["mujoco_c"] = task.info["replay_c"](
+                np.asarray(thetas[name]), jax.random.PRNGKey(a.seed), null=a.policy == "stand")
     print(json.dumps(out, indent=None if a.json else 1))
     return 0
 

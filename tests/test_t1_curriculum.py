@@ -305,3 +305,38 @@ def test_the_command_line_tools_build_a_t1_layer_from_the_file_alone(t1):
     with pytest.raises(tasks.TaskOptionError, match="body_type"):
         build_layer(T1_YAML, "T1_Kick", body_type=2)
     tasks.set_task_packages(None)
+
+
+# --- the getup task replayed in MuJoCo C, trial for trial ---------------------------------
+
+def _getup_task(name, scenarios):
+    cur = _curriculum(scenarios=scenarios)
+    layer = cur.layers[name]
+    return cur, tasks.make(layer.task, cur, layer)
+
+
+def test_the_getup_tasks_c_replay_scores_the_null_policy_as_the_failure(t1):
+    cur, task = _getup_task("T1_GetUp_Front", 2)
+    out = task.info["replay_c"](cur.registry.defaults, jax.random.PRNGKey(5), null=True)
+    assert out["per_scenario"] == [-6.0, -6.0] and out["fitness"] == -6.0
+    assert out["lying_at_start"] == 1.0  # the task's pushed falls lie the robot down in C too
+    assert 1.0 <= out["skill_start"] <= 2.0
+
+
+@pytest.mark.slow
+def test_the_getup_task_in_mjx_and_its_c_replay_agree_over_the_same_scenarios(t1):
+    """The back getup's C search candidate over 8 of the task's scenarios (seed 20261215):
+    measured 2026-12-25, MJX -5.32 / C -5.30, the library -5.45 / -5.13."""
+    from envs.tasks.build import build_layer
+
+    cand = os.path.join(ROOT, "results", "t1_getup_c_search_2026-12-23",
+                        "t1_getup_back.taskstarts.best.txt")
+    cur, layer, _, task = build_layer(T1_YAML, "T1_GetUp_Back", scenarios=8)
+    theta = cur.registry.read_param_files([cand])
+    key = jax.random.PRNGKey(20261215)
+    f, m = jax.jit(task.evaluate)(jnp.asarray(theta, jnp.float32), key)
+    c = task.info["replay_c"](theta, key)
+    assert len(c["per_scenario"]) == 8
+    assert c["lying_at_start"] == float(m["lying_at_start"]) == 1.0
+    assert abs(c["skill_start"] - float(m["skill_start"])) < 0.1
+    assert abs(c["fitness"] - float(f)) < 0.5, (c["fitness"], float(f))

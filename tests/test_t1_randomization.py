@@ -15,15 +15,24 @@ def world():
     return common, m, mx, common.Layout.of(m)
 
 
+class Noisy:
+    friction_noise, mass_noise = 0.1, 0.05
+
+
+class Quiet:
+    friction_noise = mass_noise = 0.0
+
+
 def test_zero_noise_is_the_built_model(world):
     common, _, mx, L = world
-    assert common.perturbed_model(mx, L, jax.random.PRNGKey(0), 0.0, 0.0) is mx
+    assert common.scenario_model(mx, L, jax.random.PRNGKey(0), Quiet) is mx
+    assert common.noise_factors(jax.random.PRNGKey(0), 0.0, 0.0) == (1.0, 1.0)
 
 
 def test_each_scenario_scales_every_contacts_friction_and_the_torso_by_one_draw(world):
     common, m, mx, L = world
     keys = jax.random.split(jax.random.PRNGKey(1), 16)
-    out = jax.vmap(lambda k: common.perturbed_model(mx, L, k, 0.1, 0.05))(keys)
+    out = jax.vmap(lambda k: common.scenario_model(mx, L, k, Noisy))(keys)
     geom = np.asarray(out.geom_friction) / np.asarray(mx.geom_friction)[None]
     pair = np.asarray(out.pair_friction) / np.asarray(mx.pair_friction)[None]
     f = geom[:, 0, 0]
@@ -42,14 +51,28 @@ def test_each_scenario_scales_every_contacts_friction_and_the_torso_by_one_draw(
     inertia = np.asarray(out.body_inertia)[:, L.torso] / np.asarray(mx.body_inertia)[L.torso]
     np.testing.assert_allclose(inertia, s[:, None].repeat(3, 1), rtol=1e-6)
     assert not np.allclose(f, s)  # two independent draws
+    fs = [common.scenario_noise(k, Noisy) for k in keys[:3]]  # what the C replays take
+    np.testing.assert_allclose([float(a) for a, _ in fs], f[:3], rtol=1e-6)
+    np.testing.assert_allclose([float(b) for _, b in fs], s[:3], rtol=1e-6)
 
 
-def test_a_scenarios_start_draws_do_not_change_with_randomisation(world):
+def test_the_c_model_takes_the_same_change(world):
+    from envs.booster.model import build_model
+
+    common, _, _, _ = world
+    c = build_model("T1")
+    p = common.perturbed_model_c(c, 0.9, 1.04)
+    torso = c.body("torso").id
+    np.testing.assert_allclose(p.geom_friction[:, 0], 0.9 * c.geom_friction[:, 0])
+    np.testing.assert_allclose(p.geom_friction[:, 1:], c.geom_friction[:, 1:])
+    assert p.body_mass[torso] == pytest.approx(1.04 * c.body_mass[torso])
+    np.testing.assert_allclose(p.body_inertia[torso], 1.04 * c.body_inertia[torso])
+    assert np.array_equal(np.delete(p.body_mass, torso), np.delete(c.body_mass, torso))
+    assert c.body_mass[torso] != p.body_mass[torso]  # a copy: the built model is unchanged
+
+
+def test_a_scenarios_model_is_a_function_of_its_key(world):
     common, _, mx, L = world
-
-    class Noisy:
-        friction_noise, mass_noise = 0.1, 0.05
-
     key = jax.random.PRNGKey(3)
     a = common.scenario_model(mx, L, key, Noisy)
     b = common.scenario_model(mx, L, jax.random.PRNGKey(4), Noisy)

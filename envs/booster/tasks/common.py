@@ -21,6 +21,7 @@ scenarios and in a MuJoCo C replay.
 from __future__ import annotations
 
 import contextlib
+import copy
 import dataclasses
 from typing import ClassVar
 import functools
@@ -180,31 +181,60 @@ def rollout(mx, L: Layout, d0, policy, ps0, n_cycles: int, record):
     return rec, ps
 
 
-def perturbed_model(mx, L: Layout, key, friction_noise: float, mass_noise: float):
-    """One scenario's model (domain randomisation): every contact's sliding friction (the
-    geoms' and the explicit pairs', which MJX's contacts use) scaled by one factor drawn
-    uniform in 1 +- ``friction_noise``, the torso's mass and inertia by one in 1 +-
-    ``mass_noise``. ``mx`` itself where both are 0, so a task without it draws nothing.
-    Derived constants (``body_invweight0``, which scales the contacts' softness) stay the
-    built model's. Why: a getup tuned on one model flips between standing and falling
-    under 5 % of friction or 2 % of torso mass in MuJoCo C (docs/league.md)."""
-    if not friction_noise and not mass_noise:
-        return mx
+NOISE_TAG = 0x4D4F44  # folded into a scenario's key for its model draws
+
+
+def noise_factors(key, friction_noise: float, mass_noise: float):
+    """(friction factor, torso mass factor) of one scenario: uniform in 1 +- each noise
+    (exactly 1 where a noise is 0)."""
     kf, km = jax.random.split(key)
     f = jax.random.uniform(kf, (), minval=1.0 - friction_noise, maxval=1.0 + friction_noise)
     s = jax.random.uniform(km, (), minval=1.0 - mass_noise, maxval=1.0 + mass_noise)
+    return f, s
+
+
+def scenario_noise(key, cfg: T1TaskConfig):
+    """``noise_factors`` of the scenario ``key`` with ``cfg``'s noise, drawn from a key
+    folded from it (the start's own draws stay what they were without randomisation); the
+    MuJoCo C replays take the same factors."""
+    return noise_factors(jax.random.fold_in(key, NOISE_TAG), cfg.friction_noise,
+                         cfg.mass_noise)
+
+
+def perturbed_model(mx, L: Layout, friction, mass):
+    """MJX model ``mx`` with every contact's sliding friction (the geoms' and the explicit
+    pairs', which MJX's contacts use) times ``friction`` and the torso's mass and inertia
+    times ``mass``. Derived constants (``body_invweight0``, which scales the contacts'
+    softness) stay the built model's. Why: a getup tuned on one model flips between
+    standing and falling under 5 % of friction or 2 % of torso mass in MuJoCo C
+    (docs/league.md)."""
     return mx.replace(
-        geom_friction=mx.geom_friction.at[:, 0].multiply(f),
-        pair_friction=mx.pair_friction.at[:, :2].multiply(f),
-        body_mass=mx.body_mass.at[L.torso].multiply(s),
-        body_inertia=mx.body_inertia.at[L.torso].multiply(s))
+        geom_friction=mx.geom_friction.at[:, 0].multiply(friction),
+        pair_friction=mx.pair_friction.at[:, :2].multiply(friction),
+        body_mass=mx.body_mass.at[L.torso].multiply(mass),
+        body_inertia=mx.body_inertia.at[L.torso].multiply(mass))
+
+
+def perturbed_model_c(m: mujoco.MjModel, friction: float, mass: float) -> mujoco.MjModel:
+    """A copy of MuJoCo C model ``m`` changed as :func:`perturbed_model` changes the MJX
+    one (C mixes a contact's friction from its geoms': scaling every geom scales it)."""
+    from envs.booster.model import TORSO
+
+    m = copy.deepcopy(m)
+    m.geom_friction[:, 0] *= float(friction)
+    m.pair_friction[:, :2] *= float(friction)
+    torso = m.body(TORSO).id
+    m.body_mass[torso] *= float(mass)
+    m.body_inertia[torso] *= float(mass)
+    return m
 
 
 def scenario_model(mx, L: Layout, key, cfg: T1TaskConfig):
-    """``perturbed_model`` with ``cfg``'s noise, drawn from a key folded from the scenario's
-    (its start's draws stay what they were without randomisation)."""
-    return perturbed_model(mx, L, jax.random.fold_in(key, 0x4D4F44),
-                           cfg.friction_noise, cfg.mass_noise)
+    """The MJX model of scenario ``key`` (domain randomisation, ``cfg.friction_noise`` /
+    ``mass_noise``); ``mx`` itself where both are 0, so such a task draws nothing."""
+    if not cfg.friction_noise and not cfg.mass_noise:
+        return mx
+    return perturbed_model(mx, L, *scenario_noise(key, cfg))
 
 
 def forward(mx, qpos, qvel=None):

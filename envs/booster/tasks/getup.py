@@ -19,13 +19,16 @@ under the limp stand pose (stand gains x ``fall_kp_scale`` / ``fall_kd_scale``).
   ``-window``, the failure value. A trial in which the robot is not lying (torso z axis
   below 0.5 of vertical, ``envs.booster.skills.lie_down``'s test) when the skill starts is a
   failed trial for every candidate alike. :func:`score` is that measurement, shared with the
-  MuJoCo C replay (``envs.booster.tasks.replay.getup``).
+  MuJoCo C replays (``envs.booster.tasks.replay``: ``getup`` from ``lie_down``'s fall,
+``getup_task`` from this task's own scenarios, trial for trial, as the task's
+``info["replay_c"](theta, key, null=False)``).
 
 The null policy holds the stand pose (stand gains) after the fall and runs no skill.
 """
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from typing import ClassVar
 
@@ -33,7 +36,7 @@ import jax
 import jax.numpy as jnp
 
 from envs.booster.servo import MotorCommand
-from envs.booster.tasks import common
+from envs.booster.tasks import common, replay
 from envs.tasks import fitness, measure
 from oll import tasks
 
@@ -181,9 +184,12 @@ def build_getup(curriculum, layer, cfg: T1GetupConfig):
                    "skill_start": ps["start"] * common.CYCLE}
 
     ev = common.mean_over_scenarios(one, layer.budget.scenarios)
+    replay_c = functools.partial(replay.getup_task, cfg, sample_start, sl,
+                                 n_scenarios=layer.budget.scenarios)
     return tasks.Task(layer.task, ev, layer.budget.scenarios,
                       {"skill": cfg.skill, "robot": common.ROBOT, "cycles": n_cycles,
-                       "failure": cfg.failure, "sample_start": sample_start, "world": (m, mx)})
+                       "failure": cfg.failure, "sample_start": sample_start, "world": (m, mx),
+                       "replay_c": replay_c})
 
 
 declare_getup("t1_getup_front", face_down=True, skill="t1_getup_front")

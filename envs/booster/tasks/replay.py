@@ -2,6 +2,10 @@
 outside MJX, scored by the SAME functions as the training trials (``getup.score``,
 ``kick.score``), so a replay's fitness is the task's fitness measured in MuJoCo C.
 
+:func:`getup_task` replays the getup task's own scenarios trial for trial (the MJX
+sampler's starts and model draws, the MJX trial's policy: :func:`getup_trial`);
+``scripts/eval_layer.py --mujoco-c`` prints it beside the MJX evaluation.
+
 The starts are ``envs.booster.skills``' own: :func:`getup` lies the robot down with
 ``skills.lie_down`` (the fall simulated from the stand, as the MJX trial does, here at
 lie_down's default push) and runs the skill with ``skills.run_skill``; :func:`kick` stands
@@ -43,6 +47,80 @@ def getup(face_down: bool = True, theta=None, null: bool = False, window: float 
     f, m = G.score(common.standing(trace), 0.0, window)
     return {"fitness": float(f), **{k: np.asarray(v).item() for k, v in m.items()},
             "trace": trace}
+
+
+def getup_trial(cfg, theta, qpos, qvel, model=None, null: bool = False) -> dict:
+    """One getup task trial in MuJoCo C from a start of the MJX task's sampler (the pushed
+    stand, before the fall), with the MJX trial's policy: limp until the torso turns slower
+    than ``cfg.still_rate`` (no sooner than ``min_fall`` s, at the latest ``max_fall`` s),
+    then the skill (``theta``: its own vector; ``null``: the stand instead), then the stand;
+    scored by ``getup.score`` over the same cycles. ``cfg``: the task's resolved
+    ``T1GetupConfig``; ``model``: a MuJoCo C model (default: the server's)."""
+    from envs.booster.model import build_model
+    from envs.booster.servo import stand_command
+    from envs.booster.sim import CSim
+    from envs.booster.tasks import getup as G
+    from envs.skills.compiler import load_skill
+
+    sk = load_skill(cfg.skill, robot=common.ROBOT)
+    th = sk.defaults if theta is None else np.asarray(theta, np.float64)
+    sim = CSim(model if model is not None else build_model(common.ROBOT), common.ROBOT)
+    sim.reset(np.asarray(qpos, np.float64))
+    sim.d.qvel[:] = np.asarray(qvel, np.float64)
+    n_fall, n_min = round(cfg.max_fall / common.CYCLE), round(cfg.min_fall / common.CYCLE)
+    n_cycles = n_fall + round(cfg.window / common.CYCLE)
+    stand = stand_command(common.ROBOT)
+    limp = stand.replace(kp=stand.kp * cfg.fall_kp_scale, kd=stand.kd * cfg.fall_kd_scale)
+    root_v = int(sim.m.jnt_dofadr[sim.m.body(sim.torso).jntadr[0]])
+    start, lying, tgt, k = n_fall, False, None, 0
+    rec = {"up": [], "torso_pos": []}
+    for cyc in range(n_cycles):
+        if tgt is None:
+            still = np.linalg.norm(sim.d.qvel[root_v + 3:root_v + 6]) < cfg.still_rate
+            if (cyc >= n_min and still) or cyc >= n_fall:
+                start, lying = cyc, abs(CS.torso_up(sim)) < G.LYING_UP
+                tgt, scl, _ = CS.skill_targets(sk, th, sim.q)
+        if tgt is None:
+            cmd = limp
+        elif null or k >= len(tgt):
+            cmd = stand
+        else:
+            cmd, k = CS.command(common.ROBOT, tgt[k], scl[k], sim.q), k + 1
+        sim.step(cmd)
+        rec["up"].append(CS.torso_up(sim))
+        rec["torso_pos"].append(sim.torso_pos)
+    rec = {key: np.asarray(v, np.float32) for key, v in rec.items()}
+    f, m = G.score(common.standing(rec), start * common.CYCLE if lying else -1.0, cfg.window)
+    return {"fitness": float(f), "time_not_standing": float(m["time_not_standing"]),
+            "standing_at_end": float(m["standing_at_end"]), "lying_at_start": float(lying),
+            "skill_start": start * common.CYCLE}  # the MJX trial's measurements
+
+
+def getup_task(cfg, sample_start, block: slice, theta, key, n_scenarios: int,
+               null: bool = False) -> dict:
+    """The getup task's scenarios replayed in MuJoCo C, trial for trial: the keys
+    ``common.mean_over_scenarios`` splits from ``key``, each scenario's start from the MJX
+    task's ``sample_start`` and its model draws (``common.scenario_noise``) applied to the
+    server's model. ``theta``: the registry vector (``block`` its skill's slice). Returns
+    the MJX evaluation's keys (means; ``fitness_min`` / ``fitness_max``) and ``per_scenario``
+    fitness."""
+    import jax
+
+    from envs.booster.model import build_model
+
+    base = build_model(common.ROBOT)
+    th = np.asarray(theta, np.float64)[block]
+    keys = jax.random.split(key, n_scenarios)
+    start = jax.jit(sample_start)
+    trials = []
+    for k in keys:
+        q, v = (np.asarray(a, np.float64) for a in start(k))
+        f, s = (float(a) for a in common.scenario_noise(k, cfg))
+        model = base if f == s == 1.0 else common.perturbed_model_c(base, f, s)
+        trials.append(getup_trial(cfg, th, q, v, model=model, null=null))
+    out = {key: float(np.mean([t[key] for t in trials])) for key in trials[0]}
+    per = [t["fitness"] for t in trials]
+    return dict(out, fitness_min=min(per), fitness_max=max(per), per_scenario=per)
 
 
 def kick(theta=None, null: bool = False, settle: float = 0.2, seconds: float = 3.0,
