@@ -340,3 +340,12 @@ def test_the_getup_task_in_mjx_and_its_c_replay_agree_over_the_same_scenarios(t1
     assert c["lying_at_start"] == float(m["lying_at_start"]) == 1.0
     assert abs(c["skill_start"] - float(m["skill_start"])) < 0.1
     assert abs(c["fitness"] - float(f)) < 0.5, (c["fitness"], float(f))
+
+
+def test_the_c_replay_gives_the_same_trials_in_worker_processes(t1):
+    cur, task = _getup_task("T1_GetUp_Back", 2)
+    replay = task.info["replay_c"]
+    key = jax.random.PRNGKey(6)
+    one = replay(cur.registry.defaults, key, processes=1)
+    two = replay(cur.registry.defaults, key, processes=2)
+    assert one == two and len(one["per_scenario"]) == 2

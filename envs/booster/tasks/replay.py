@@ -21,6 +21,11 @@ values.
 """
 from __future__ import annotations
 
+import concurrent.futures
+import functools
+import multiprocessing
+import os
+
 import numpy as np
 
 from envs.booster import skills as CS
@@ -97,30 +102,50 @@ def getup_trial(cfg, theta, qpos, qvel, model=None, null: bool = False) -> dict:
 
 
 def getup_task(cfg, sample_start, block: slice, theta, key, n_scenarios: int,
-               null: bool = False) -> dict:
+               null: bool = False, processes: int | None = None) -> dict:
     """The getup task's scenarios replayed in MuJoCo C, trial for trial: the keys
     ``common.mean_over_scenarios`` splits from ``key``, each scenario's start from the MJX
     task's ``sample_start`` and its model draws (``common.scenario_noise``) applied to the
     server's model. ``theta``: the registry vector (``block`` its skill's slice). Returns
     the MJX evaluation's keys (means; ``fitness_min`` / ``fitness_max``) and ``per_scenario``
-    fitness."""
+    fitness. ``processes``: trials run in that many spawned processes (default: one per CPU
+    core, at most one per scenario; 1: in this process); the result is the same."""
     import jax
 
-    from envs.booster.model import build_model
-
-    base = build_model(common.ROBOT)
     th = np.asarray(theta, np.float64)[block]
     keys = jax.random.split(key, n_scenarios)
     start = jax.jit(sample_start)
-    trials = []
+    jobs = []
     for k in keys:
         q, v = (np.asarray(a, np.float64) for a in start(k))
         f, s = (float(a) for a in common.scenario_noise(k, cfg))
-        model = base if f == s == 1.0 else common.perturbed_model_c(base, f, s)
-        trials.append(getup_trial(cfg, th, q, v, model=model, null=null))
+        jobs.append((cfg, th, q, v, f, s, null))
+    n = min(processes or os.cpu_count() or 1, len(jobs))
+    if n <= 1:
+        trials = [_getup_job(j) for j in jobs]
+    else:
+        ctx = multiprocessing.get_context("spawn")  # never fork a process that holds jax
+        with concurrent.futures.ProcessPoolExecutor(n, mp_context=ctx) as pool:
+            trials = list(pool.map(_getup_job, jobs))
     out = {key: float(np.mean([t[key] for t in trials])) for key in trials[0]}
     per = [t["fitness"] for t in trials]
     return dict(out, fitness_min=min(per), fitness_max=max(per), per_scenario=per)
+
+
+@functools.cache
+def _server_model():
+    from envs.booster.model import build_model
+
+    return build_model(common.ROBOT)
+
+
+def _getup_job(job) -> dict:
+    """One :func:`getup_trial` of ``getup_task``, in the server's model with the scenario's
+    friction and mass factors (a top-level function: spawned workers import it)."""
+    cfg, th, q, v, f, s, null = job
+    base = _server_model()
+    model = base if f == s == 1.0 else common.perturbed_model_c(base, f, s)
+    return getup_trial(cfg, th, q, v, model=model, null=null)
 
 
 def kick(theta=None, null: bool = False, settle: float = 0.2, seconds: float = 3.0,
