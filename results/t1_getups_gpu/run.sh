@@ -5,9 +5,10 @@
 # (results/t1_getup_c_search_2026-12-23/), at the curriculum file's budget (64 x 150 x 16),
 # resumable across device calls:
 #   bash results/t1_getups_gpu/run.sh SECONDS        (carry .whl and runs/t1_getups_sc)
-# When both layers are learned, each is evaluated held out (64 scenarios, seed 20261215)
-# and replayed in MuJoCo C (replay_c.py: eight of the task's falls, the server's model and
-# the getup tasks' MJX model in C).
+# When the layers are learned, each is evaluated held out (64 scenarios, seed 20261215) in
+# MJX and, trial for trial, in MuJoCo C (eval_layer.py --mujoco-c, one process per core),
+# and replayed by replay_c.py (eight of C's own falls, the server's model and the getup
+# tasks' MJX model in C).
 # EVERY (default 5) is the checkpoint interval in generations: the deadline is checked
 # between such epochs, so a call's time limit must hold the compile and one epoch.
 # Everything goes to $OUT/t1_getups.tgz, the compile cache to $OUT/t1_jaxcache.tgz. EXTRA adds hydra overrides (e.g. preset=quick for a
@@ -45,7 +46,7 @@ if [ "$(cat "$root/train.rc")" = 0 ]; then
     [ "$left" -lt 40 ] && break
     timeout -s KILL "$left" python3 scripts/eval_layer.py --curriculum configs/curriculum/t1.yaml \
       --layer "$layer" --scenarios "${SCEN:-64}" --seed 20261215 --params "$root/run/params/$layer.txt" \
-      --json >"$root/$layer.eval.json" 2>"$root/$layer.eval.err" || rm -f "$root/$layer.eval.json"
+      --mujoco-c --json >"$root/$layer.eval.json" 2>"$root/$layer.eval.err" || rm -f "$root/$layer.eval.json"
     tail -c 300 "$root/$layer.eval.json" 2>/dev/null; echo
   done
 fi
