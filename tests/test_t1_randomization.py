@@ -8,7 +8,7 @@ from oll import tasks
 
 
 @pytest.fixture(scope="module")
-def world():
+def world(t1):  # through t1: the T1 tasks registered for this module only
     from envs.booster.tasks import common
 
     m, mx = common.world(False, {"self_collision": True})
