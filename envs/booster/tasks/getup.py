@@ -20,8 +20,8 @@ under the limp stand pose (stand gains x ``fall_kp_scale`` / ``fall_kd_scale``).
   below 0.5 of vertical, ``envs.booster.skills.lie_down``'s test) when the skill starts is a
   failed trial for every candidate alike. :func:`score` is that measurement, shared with the
   MuJoCo C replays (``envs.booster.tasks.replay``: ``getup`` from ``lie_down``'s fall,
-``getup_task`` from this task's own scenarios, trial for trial, as the task's
-``info["replay_c"](theta, key, null=False)``).
+  ``getup_task`` from this task's own scenarios, trial for trial, as the task's
+  ``info["replay_c"](theta, key, null=False)``).
 
 The null policy holds the stand pose (stand gains) after the fall and runs no skill.
 """
