@@ -113,11 +113,16 @@ def test_train_refuses_a_bad_option_with_one_line(t1, tmp_path):
 
 # --- null policies (MJX) -----------------------------------------------------------------
 
-def _null_scores(layer_name, scenarios=2, **options):
-    """Per-scenario fitness of the null policy (run=False) and the task's failure value."""
+def _layer_task(layer_name, scenarios=2, **options):
+    """(curriculum, task) of one T1 layer at ``scenarios`` scenarios."""
     cur = _curriculum(scenarios)
     layer = cur.layers[layer_name]
-    task = tasks.make(layer.task, cur, layer, **options)
+    return cur, tasks.make(layer.task, cur, layer, **options)
+
+
+def _null_scores(layer_name, scenarios=2, **options):
+    """Per-scenario fitness of the null policy (run=False) and the task's failure value."""
+    cur, task = _layer_task(layer_name, scenarios, **options)
     theta = jnp.asarray(cur.registry.defaults, jnp.float32)
     f, m = jax.jit(task.evaluate, static_argnums=2)(theta, jax.random.PRNGKey(3), False)
     return task, float(f), {k: float(v) for k, v in m.items()}
@@ -309,14 +314,8 @@ def test_the_command_line_tools_build_a_t1_layer_from_the_file_alone(t1):
 
 # --- the getup task replayed in MuJoCo C, trial for trial ---------------------------------
 
-def _getup_task(name, scenarios):
-    cur = _curriculum(scenarios=scenarios)
-    layer = cur.layers[name]
-    return cur, tasks.make(layer.task, cur, layer)
-
-
 def test_the_getup_tasks_c_replay_scores_the_null_policy_as_the_failure(t1):
-    cur, task = _getup_task("T1_GetUp_Front", 2)
+    cur, task = _layer_task("T1_GetUp_Front", 2)
     out = task.info["replay_c"](cur.registry.defaults, jax.random.PRNGKey(5), null=True)
     assert out["per_scenario"] == [-6.0, -6.0] and out["fitness"] == -6.0
     assert out["lying_at_start"] == 1.0  # the task's pushed falls lie the robot down in C too
@@ -343,7 +342,7 @@ def test_the_getup_task_in_mjx_and_its_c_replay_agree_over_the_same_scenarios(t1
 
 
 def test_the_c_replay_gives_the_same_trials_in_worker_processes(t1):
-    cur, task = _getup_task("T1_GetUp_Back", 2)
+    cur, task = _layer_task("T1_GetUp_Back", 2)
     replay = task.info["replay_c"]
     key = jax.random.PRNGKey(6)
     one = replay(cur.registry.defaults, key, processes=1)

@@ -14,31 +14,32 @@ starts the candidate's outcome (standing at the end or not) differs from the bas
 import os
 import sys
 
+import mujoco
 import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 
-from replay_c import SEARCH, theta_from_file  # noqa: E402
-from search import make_starts, trial  # noqa: E402
+from replay_c import SEARCH, theta_from_file
+from search import make_starts, trial
 
-from envs.booster.model import FEET, build_model  # noqa: E402
-from envs.skills.compiler import load_skill  # noqa: E402
+from envs.booster.model import FEET, build_model
+from envs.booster.tasks.common import perturbed_model_c
+from envs.skills.compiler import load_skill
 
 
 def variants():
     """name -> MjModel: the server's model and its perturbed copies."""
     out = {"c": build_model("T1")}
     for name, scale in (("friction-5%", 0.95), ("friction+5%", 1.05)):
-        m = build_model("T1")
-        m.geom_friction[:, 0] *= scale
-        out[name] = m
+        out[name] = perturbed_model_c(out["c"], scale, 1.0)
     m = build_model("T1")
     m.body_mass[m.body("torso").id] *= 1.02
     out["torso+2%"] = m
     m = build_model("T1")
     for i in range(m.ngeom):
-        if m.body(m.geom_bodyid[i]).name in FEET["T1"] and m.geom_type[i] == 6:  # box
+        if (m.body(m.geom_bodyid[i]).name in FEET["T1"]
+                and m.geom_type[i] == mujoco.mjtGeom.mjGEOM_BOX):
             m.geom_size[i, :2] -= 0.005
     out["soles-5mm"] = m
     return out
