@@ -8,7 +8,8 @@
 #    (friction +-10 %, torso mass +-5 % per scenario), in a fresh run folder
 #    runs/t1_getup_back_dr, cut to 75 generations so that one session's device time ends
 #    it (about 1,100 s of generations; the deadline stops a call after a checkpoint and the
-#    next call resumes). It ends with the held-out evaluation and the MuJoCo C replay; the
+#    next call resumes), seeded from that run's generation-90 best candidate (held out on 32
+#    randomised scenarios: -4.53 in MJX and in MuJoCo C, 6 of 32 standing at the end). It ends with the held-out evaluation and the MuJoCo C replay; the
 #    robust C score is results/t1_getups_gpu/sensitivity_c.py (CPU, 5 models x 32 falls).
 #    The 2026-12-25 run without randomisation (results/t1_getups_gpu/t1_getup_back_sc)
 #    learned in MJX (-5.68 -> -3.55 best) but not in the server's model.
@@ -23,6 +24,7 @@ set -u
 end=$(( $(date +%s) + ${1:-560} ))
 here=$(cd "$(dirname "$0")/.." && pwd)
 cd "$here"
+INIT=results/t1_getups_gpu/t1_getup_back_sc/params/T1_GetUp_Back.g90.best.txt \
 FACES=back EVERY=2 ROOT=runs/t1_getup_back_dr EXTRA="budget.generations=75" \
   bash results/t1_getups_gpu/run.sh $(( end - $(date +%s) ))
 left=$(( end - $(date +%s) ))

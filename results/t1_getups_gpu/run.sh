@@ -14,6 +14,8 @@
 # Everything goes to $OUT/t1_getups.tgz, the compile cache to $OUT/t1_jaxcache.tgz. EXTRA adds hydra overrides (e.g. preset=quick for a
 # CPU check, with SCEN=4 held-out scenarios instead of 64). FACES picks the layers (default
 # "front back"; "back" learns T1_GetUp_Back alone, in about half the time per generation).
+# INIT replaces the start candidates (comma-separated parameter files, e.g. an earlier run's
+# export_run.py output).
 set -u
 end=$(( $(date +%s) + ${1:-560} ))
 cd "$(dirname "$0")/../.."
@@ -21,7 +23,7 @@ root=${ROOT:-runs/t1_getups_sc}  # _sc: the tasks with self-collision and air (2
 C=results/t1_getup_c_search_2026-12-23
 faces=${FACES:-front back}
 layers=$(for f in $faces; do printf 'T1_GetUp_%s,' "${f^}"; done); layers=${layers%,}
-inits=$(for f in $faces; do printf '%s,' "$C/t1_getup_$f.taskstarts.best.txt"; done); inits=${inits%,}
+inits=$(for f in $faces; do printf '%s,' "$C/t1_getup_$f.taskstarts.best.txt"; done); inits=${INIT:-${inits%,}}
 last=${layers##*,}  # its params file says the run has ended
 mkdir -p "$root"
 export PYTHONUNBUFFERED=1 JAX_COMPILATION_CACHE_DIR=$(realpath -m "$root")/jaxcache
