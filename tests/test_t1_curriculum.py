@@ -348,3 +348,36 @@ def test_the_c_replay_gives_the_same_trials_in_worker_processes(t1):
     one = replay(cur.registry.defaults, key, processes=1)
     two = replay(cur.registry.defaults, key, processes=2)
     assert one == two and len(one["per_scenario"]) == 2
+
+
+def test_the_c_replay_traces_its_trials_without_changing_them(t1):
+    """``trace=True`` adds each trial's anatomy and leaves every score as it was."""
+    cur, task = _layer_task("T1_GetUp_Back", 2)
+    key = jax.random.PRNGKey(6)
+    plain = task.info["replay_c"](cur.registry.defaults, key, processes=1)
+    traced = task.info["replay_c"](cur.registry.defaults, key, processes=1, trace=True)
+    rows = traced.pop("anatomy")
+    assert traced == plain and len(rows) == 2
+    assert np.mean([r["standing_at_end"] for r in rows]) == plain["standing_at_end"]
+    for r in rows:
+        assert r["skill_end"] > 0 and r["longest_standing"] <= 6.0
+
+
+def test_the_anatomy_of_a_trial_that_rises_and_topples():
+    from envs.booster.tasks.replay import anatomy
+
+    n, start = 400, 60  # the window is cycles 60-359 (6 s)
+    st = np.zeros(n, bool)
+    st[160:185] = True  # stands from the end of cycle 160 (2.02 s after the start) for 0.5 s
+    tilt = np.zeros(n, np.float32)
+    tilt[185] = -0.52  # leaning back when it stops standing
+    a = anatomy({"standing": st, "start": start, "skill_end": 161, "forward_tilt": tilt}, 6.0)
+    assert a == {"first_standing": 2.02, "skill_end": 2.02, "lost": 2.52,
+                 "tilt_when_lost": -0.52, "longest_standing": 0.5, "standing_at_end": False}
+    st[300:] = True  # up again to the end of the record
+    a = anatomy({"standing": st, "start": start, "skill_end": 161, "forward_tilt": tilt}, 6.0)
+    assert a["standing_at_end"] and a["longest_standing"] == 1.2 and a["lost"] == 2.52
+    never = anatomy({"standing": np.zeros(n, bool), "start": start, "skill_end": 161,
+                     "forward_tilt": tilt}, 6.0)
+    assert never["first_standing"] is None and never["lost"] is None
+    assert not never["standing_at_end"] and never["longest_standing"] == 0.0

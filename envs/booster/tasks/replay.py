@@ -54,13 +54,17 @@ def getup(face_down: bool = True, theta=None, null: bool = False, window: float 
             "trace": trace}
 
 
-def getup_trial(cfg, theta, qpos, qvel, model=None, null: bool = False) -> dict:
+def getup_trial(cfg, theta, qpos, qvel, model=None, null: bool = False,
+                trace: bool = False) -> dict:
     """One getup task trial in MuJoCo C from a start of the MJX task's sampler (the pushed
     stand, before the fall), with the MJX trial's policy: limp until the torso turns slower
     than ``cfg.still_rate`` (no sooner than ``min_fall`` s, at the latest ``max_fall`` s),
     then the skill (``theta``: its own vector; ``null``: the stand instead), then the stand;
     scored by ``getup.score`` over the same cycles. ``cfg``: the task's resolved
-    ``T1GetupConfig``; ``model``: a MuJoCo C model (default: the server's)."""
+    ``T1GetupConfig``; ``model``: a MuJoCo C model (default: the server's). ``trace``: also
+    return the per-cycle record (``up``, ``torso_pos``, ``forward_tilt``: the torso z axis'
+    horizontal component along its heading, positive leaning forward; ``skill``: the skill
+    was commanding) and the cycle the skill ended (``skill_end``), for :func:`anatomy`."""
     from envs.booster.model import build_model
     from envs.booster.servo import stand_command
     from envs.booster.sim import CSim
@@ -78,7 +82,7 @@ def getup_trial(cfg, theta, qpos, qvel, model=None, null: bool = False) -> dict:
     limp = stand.replace(kp=stand.kp * cfg.fall_kp_scale, kd=stand.kd * cfg.fall_kd_scale)
     root_v = int(sim.m.jnt_dofadr[sim.m.body(sim.torso).jntadr[0]])
     start, lying, tgt, k = n_fall, False, None, 0
-    rec = {"up": [], "torso_pos": []}
+    rec = {"up": [], "torso_pos": [], "forward_tilt": [], "skill": []}
     for cyc in range(n_cycles):
         if tgt is None:
             still = np.linalg.norm(sim.d.qvel[root_v + 3:root_v + 6]) < cfg.still_rate
@@ -87,29 +91,46 @@ def getup_trial(cfg, theta, qpos, qvel, model=None, null: bool = False) -> dict:
                 tgt, scl, _ = CS.skill_targets(sk, th, sim.q)
         if tgt is None:
             cmd = limp
-        elif null or k >= len(tgt):
+        skilled = tgt is not None and not null and k < len(tgt)
+        if tgt is None:
+            cmd = limp
+        elif not skilled:
             cmd = stand
         else:
             cmd, k = CS.command(common.ROBOT, tgt[k], scl[k], sim.q), k + 1
         sim.step(cmd)
         rec["up"].append(CS.torso_up(sim))
         rec["torso_pos"].append(sim.torso_pos)
+        rec["forward_tilt"].append(_forward_tilt(sim.d.xmat[sim.torso]))
+        rec["skill"].append(skilled)
     rec = {key: np.asarray(v, np.float32) for key, v in rec.items()}
     f, m = G.score(common.standing(rec), start * common.CYCLE if lying else -1.0, cfg.window)
-    return {"fitness": float(f), "time_not_standing": float(m["time_not_standing"]),
-            "standing_at_end": float(m["standing_at_end"]), "lying_at_start": float(lying),
-            "skill_start": start * common.CYCLE}  # the MJX trial's measurements
+    out = {"fitness": float(f), "time_not_standing": float(m["time_not_standing"]),
+           "standing_at_end": float(m["standing_at_end"]), "lying_at_start": float(lying),
+           "skill_start": start * common.CYCLE}  # the MJX trial's measurements
+    if trace:
+        out["trace"] = dict(rec, skill=rec["skill"] > 0.5, standing=np.asarray(
+            common.standing(rec)), start=start, skill_end=start + int(rec["skill"].sum()))
+    return out
+
+
+def _forward_tilt(xmat) -> float:
+    """Horizontal component of the torso's z axis along the torso's heading (its x axis
+    projected on the floor): sin of the forward lean, negative leaning back."""
+    heading = np.array([xmat[0], xmat[3]])
+    return float(np.dot([xmat[2], xmat[5]], heading / (np.linalg.norm(heading) + 1e-9)))
 
 
 def getup_task(cfg, sample_start, block: slice, theta, key, n_scenarios: int,
-               null: bool = False, processes: int | None = None) -> dict:
+               null: bool = False, processes: int | None = None, trace: bool = False) -> dict:
     """The getup task's scenarios replayed in MuJoCo C, trial for trial: the keys
     ``common.mean_over_scenarios`` splits from ``key``, each scenario's start from the MJX
     task's ``sample_start`` and its model draws (``common.scenario_noise``) applied to the
     server's model. ``theta``: the registry vector (``block`` its skill's slice). Returns
     the MJX evaluation's keys (means; ``fitness_min`` / ``fitness_max``) and ``per_scenario``
     fitness. ``processes``: trials run in that many spawned processes (default: one per CPU
-    core, at most one per scenario; 1: in this process); the result is the same."""
+    core, at most one per scenario; 1: in this process); the result is the same. ``trace``:
+    also ``anatomy``, :func:`anatomy` of each trial."""
     import jax
 
     th = np.asarray(theta, np.float64)[block]
@@ -119,7 +140,7 @@ def getup_task(cfg, sample_start, block: slice, theta, key, n_scenarios: int,
     for k in keys:
         q, v = (np.asarray(a, np.float64) for a in start(k))
         f, s = (float(a) for a in common.scenario_noise(k, cfg))
-        jobs.append((cfg, th, q, v, f, s, null))
+        jobs.append((cfg, th, q, v, f, s, null, trace))
     n = min(processes or os.cpu_count() or 1, len(jobs))
     if n <= 1:
         trials = [_getup_job(j) for j in jobs]
@@ -127,9 +148,41 @@ def getup_task(cfg, sample_start, block: slice, theta, key, n_scenarios: int,
         ctx = multiprocessing.get_context("spawn")  # never fork a process that holds jax
         with concurrent.futures.ProcessPoolExecutor(n, mp_context=ctx) as pool:
             trials = list(pool.map(_getup_job, jobs))
-    out = {key: float(np.mean([t[key] for t in trials])) for key in trials[0]}
+    out = {key: float(np.mean([t[key] for t in trials])) for key in trials[0] if key != "trace"}
     per = [t["fitness"] for t in trials]
+    if trace:
+        out["anatomy"] = [anatomy(t["trace"], cfg.window) for t in trials]
     return dict(out, fitness_min=min(per), fitness_max=max(per), per_scenario=per)
+
+
+def anatomy(trace: dict, window: float) -> dict:
+    """How one traced getup trial went, in s from the skill's start: when the robot first
+    stood in the scoring window (``first_standing``; None: never), when the skill ended,
+    when it first stopped standing after that (``lost``; None: it stood to the end), its
+    forward tilt then (sin of the lean, negative: backward), and the longest standing
+    stretch. Why: a getup that never rises and one that rises and topples need different
+    fixes."""
+    st, start = trace["standing"], trace["start"]
+    n = len(st)
+    win = np.zeros(n, bool)
+    win[start:min(start + round(window / common.CYCLE), n)] = True
+    up = st & win
+    rel = lambda i: round((i + 1 - start) * common.CYCLE, 2)  # cycle i ends at (i + 1) CYCLE
+    first = int(np.argmax(up)) if up.any() else None
+    lost = None
+    if first is not None:
+        down = np.flatnonzero(win[first:] & ~st[first:])
+        lost = first + int(down[0]) if len(down) else None
+    longest, run = 0, 0
+    for v in up[win]:
+        run = run + 1 if v else 0
+        longest = max(longest, run)
+    return {"first_standing": None if first is None else rel(first),
+            "skill_end": round((trace["skill_end"] - start) * common.CYCLE, 2),
+            "lost": None if lost is None else rel(lost),
+            "tilt_when_lost": None if lost is None else round(float(trace["forward_tilt"][lost]), 3),
+            "longest_standing": round(longest * common.CYCLE, 2),
+            "standing_at_end": bool(up[win][-1]) if win.any() else False}
 
 
 @functools.cache
@@ -142,10 +195,10 @@ def _server_model():
 def _getup_job(job) -> dict:
     """One :func:`getup_trial` of ``getup_task``, in the server's model with the scenario's
     friction and mass factors (a top-level function: spawned workers import it)."""
-    cfg, th, q, v, f, s, null = job
+    cfg, th, q, v, f, s, null, trace = job
     base = _server_model()
     model = base if f == s == 1.0 else common.perturbed_model_c(base, f, s)
-    return getup_trial(cfg, th, q, v, model=model, null=null)
+    return getup_trial(cfg, th, q, v, model=model, null=null, trace=trace)
 
 
 def kick(theta=None, null: bool = False, settle: float = 0.2, seconds: float = 3.0,

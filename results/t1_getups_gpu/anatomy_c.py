@@ -1,0 +1,60 @@
+"""How a T1 getup fails in MuJoCo C, trial by trial, on the task's own scenarios: never
+rising, or rising and toppling (and which way), from ``replay.getup_task(..., trace=True)``,
+the same trials ``scripts/eval_layer.py --mujoco-c`` scores.
+
+    python results/t1_getups_gpu/anatomy_c.py PARAMS|library [--layer T1_GetUp_Back]
+        [--scenarios 32] [--seed 20261215]
+
+Prints one JSON object: the C score, the counts (never standing, stood then fell forward /
+backward, standing at the end), the times of rising and falling, and every trial's
+``replay.anatomy``.
+"""
+import argparse
+import contextlib
+import io
+import json
+
+import numpy as np
+
+
+def summary(rows: list) -> dict:
+    """Counts and times over ``replay.anatomy`` rows."""
+    rose = [r for r in rows if r["first_standing"] is not None]
+    fell = [r for r in rose if r["lost"] is not None]
+    return {"never_standing": len(rows) - len(rose),
+            "stood_then_fell_forward": sum(r["tilt_when_lost"] > 0 for r in fell),
+            "stood_then_fell_backward": sum(r["tilt_when_lost"] <= 0 for r in fell),
+            "standing_at_end": sum(r["standing_at_end"] for r in rows),
+            "first_standing_s": sorted(r["first_standing"] for r in rose),
+            "skill_end_s": sorted({r["skill_end"] for r in rows}),
+            "standing_before_fall_s": sorted(round(r["lost"] - r["first_standing"], 2)
+                                             for r in fell)}
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("params", help="parameter file, or 'library' for the skill's defaults")
+    p.add_argument("--curriculum", default="configs/curriculum/t1.yaml")
+    p.add_argument("--layer", default="T1_GetUp_Back")
+    p.add_argument("--scenarios", type=int, default=32)
+    p.add_argument("--seed", type=int, default=20261215)
+    a = p.parse_args(argv)
+    with contextlib.redirect_stdout(io.StringIO()):
+        import jax
+    from envs.tasks.build import build_layer
+
+    cur, layer, _, task = build_layer(a.curriculum, a.layer, scenarios=a.scenarios)
+    if "replay_c" not in task.info:
+        raise SystemExit(f"error: task {layer.task!r} has no MuJoCo C replay")
+    theta = (cur.registry.defaults if a.params == "library"
+             else cur.registry.read_param_files([a.params]))
+    out = task.info["replay_c"](np.asarray(theta), jax.random.PRNGKey(a.seed), trace=True)
+    rows = out.pop("anatomy")
+    print(json.dumps({"params": a.params, "layer": a.layer, "scenarios": a.scenarios,
+                      "seed": a.seed, "fitness_c": out["fitness"], **summary(rows),
+                      "trials": rows}))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
