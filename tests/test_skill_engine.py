@@ -144,3 +144,25 @@ def test_concat_and_chain(skill):
 def test_effective_targets_fold_scale():
     q, t, s = jnp.array([0.1, 0.2]), jnp.array([1.1, -0.8]), jnp.array([0.5, 2.0])
     np.testing.assert_allclose(E.effective_targets(t, s, q), [0.6, -1.8], rtol=1e-6)
+
+
+@pytest.mark.parametrize("wait_factor", [1.0, 0.9, 1.2])
+def test_skill_table_holds_the_cycles_the_engine_commands_until_done(wait_factor):
+    """The MuJoCo C replays' and the agent's table (``skill_table``) is as long as the
+    jitted engine's run of the same parameters (``step`` while not done) and ends on its
+    last targets, also when the waits differ from the defaults."""
+    from envs.booster import constants as BC
+
+    sk = C.load_skill("t1_getup_back", robot="T1")
+    theta = np.asarray(sk.defaults, np.float64).copy()
+    waits = [i for i, n in enumerate(sk.param_names) if n.endswith("_w")]
+    theta[waits] *= wait_factor
+    q0 = BC.stand_pose("T1")
+    targets, scales = E.skill_table(sk, theta, q0)
+    st, step, n, last = E.init(sk, theta, q0), jax.jit(E.step), 0, None
+    while not bool(st.done):
+        st, last, _ = step(st)
+        n += 1
+    assert len(targets) == len(scales) == n
+    assert round(sk.duration(theta) / 0.02) - 1 <= n <= round(sk.duration(theta) / 0.02) + 1
+    np.testing.assert_allclose(targets[-1], np.asarray(last), atol=1e-5)

@@ -39,13 +39,14 @@ STAY_UP = 1.0  # s the robot must stay standing for a getup to count
 CLEARANCE = 0.01  # m: foot-ball gap a kick's start must leave
 
 
-def skill_targets(skill, theta=None, q0=None, n_cycles=None):
-    """(targets (T, H) rad, scales (T, H), done (T,)) of a compiled skill from joint angles
-    q0 (engine order = actuator order)."""
+def skill_targets(skill, theta=None, q0=None):
+    """(targets (T, H) rad, scales (T, H)) of a compiled skill from joint angles q0 (engine
+    order = actuator order): the cycles a run with ``theta`` commands
+    (``envs.skills.engine.skill_table``), as in the MJX trials and the agent."""
     from envs.skills import engine as E
 
-    t, s, d = E.run_open_loop(skill, theta, q0, n_cycles)
-    return np.asarray(t, np.float64), np.asarray(s, np.float64), np.asarray(d)
+    t, s = E.skill_table(skill, theta, q0)
+    return np.asarray(t, np.float64), np.asarray(s, np.float64)
 
 
 def command(robot: str, target, scale, q, gain_scale: float = 1.0) -> MotorCommand:
@@ -118,7 +119,7 @@ def run_skill(sim: CSim, skill, theta=None, hold: float = 2.0, gain_scale: float
     """Run a skill from the current state, then hold the stand pose for `hold` s. null=True
     holds the stand pose throughout instead (the null policy, same length). Per cycle:
     time, torso position, torso up (z of its z axis), ball position (if any)."""
-    tgt, scl, _ = skill_targets(skill, theta, sim.q)
+    tgt, scl = skill_targets(skill, theta, sim.q)
     n_hold = round(hold / CYCLE)
     has_ball = any(sim.m.body(i).name == BALL for i in range(sim.m.nbody))
     out = {"t": [], "torso_pos": [], "up": [], "ball": []}

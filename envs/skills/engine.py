@@ -149,6 +149,20 @@ def run_open_loop(skill: CompiledSkill, theta=None, q0=None, n_cycles: Optional[
         theta, jnp.asarray(q0, jnp.float32))
 
 
+def skill_table(skill: CompiledSkill, theta=None, q0=None, dt: float = DEFAULT_DT,
+                n_joints: Optional[int] = None):
+    """(targets (n, H), scales (n, H)) of exactly the cycles a run of the skill commands
+    with parameters ``theta``: up to and including the cycle its last keyframe ends, as the
+    jitted engine's ``done`` stops it (``step`` while not done). Why: a table as long as
+    the default parameters' run cuts a slower candidate short or holds a faster one's last
+    target into cycles where the MJX trial already stands."""
+    th = skill.defaults if theta is None else theta
+    n = int(round(skill.duration(th, dt) / dt)) + 1
+    t, s, d = (np.asarray(x) for x in run_open_loop(skill, th, q0, n, dt, n_joints))
+    n = int(np.argmax(d)) + 1 if d.any() else len(d)
+    return t[:n], s[:n]
+
+
 _OPEN_LOOP_CACHE: dict = {}
 
 

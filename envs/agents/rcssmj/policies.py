@@ -211,18 +211,15 @@ class SkillPolicy:
                              f"{robot.model} actuators")
         self.after = after if after is not None else stand_policy(robot)
         self._E = E
-        self.n_cycles = round(skill.duration(self.theta, CYCLE) / CYCLE) + 1
+        self.n_cycles = round(skill.duration(self.theta, CYCLE) / CYCLE) + 1  # at most
         self.kp = np.array([robot.kp[a] for a in robot.actuators])
         self.kd = np.array([robot.kd[a] for a in robot.actuators])
         self._table(np.array([robot.stand[a] for a in robot.actuators]))  # compile now
         self.reset()
 
     def _table(self, q0):
-        t, s, d = self._E.run_open_loop(self.skill, self.theta, q0, self.n_cycles)
-        t, s, d = (np.asarray(x) for x in (t, s, d))
-        # the skill's length: the cycles up to and including the one its last keyframe ends
-        n = int(np.argmax(d)) + 1 if d.any() else len(d)
-        return t[:n].astype(np.float64), s[:n].astype(np.float64)
+        t, s = self._E.skill_table(self.skill, self.theta, q0, CYCLE)
+        return np.asarray(t, np.float64), np.asarray(s, np.float64)
 
     def reset(self) -> None:
         self.targets = self.scales = None

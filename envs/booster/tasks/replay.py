@@ -88,7 +88,7 @@ def getup_trial(cfg, theta, qpos, qvel, model=None, null: bool = False,
             still = np.linalg.norm(sim.d.qvel[root_v + 3:root_v + 6]) < cfg.still_rate
             if (cyc >= n_min and still) or cyc >= n_fall:
                 start, lying = cyc, abs(CS.torso_up(sim)) < G.LYING_UP
-                tgt, scl, _ = CS.skill_targets(sk, th, sim.q)
+                tgt, scl = CS.skill_targets(sk, th, sim.q)
         if tgt is None:
             cmd = limp
         skilled = tgt is not None and not null and k < len(tgt)
@@ -225,7 +225,7 @@ def kick(theta=None, null: bool = False, settle: float = 0.2, seconds: float = 3
     tgt = scl = None
     for k in range(n_settle + n_kick):
         if k == n_settle:
-            tgt, scl, _ = CS.skill_targets(sk, th, sim.q)
+            tgt, scl = CS.skill_targets(sk, th, sim.q)
         i = k - n_settle
         if null or tgt is None or i >= len(tgt):
             cmd = stand
