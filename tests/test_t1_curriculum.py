@@ -361,6 +361,23 @@ def test_the_c_replay_traces_its_trials_without_changing_them(t1):
     assert np.mean([r["standing_at_end"] for r in rows]) == plain["standing_at_end"]
     for r in rows:
         assert r["skill_end"] > 0 and r["longest_standing"] <= 6.0
+    same = task.info["replay_c"](cur.registry.defaults, key, processes=1, after=_plain_stand)
+    assert same == plain  # ``after`` commands the cycles after the skill; the stand is the task's
+    up = task.info["replay_c"](cur.registry.defaults, key, processes=1, after=_stiff_crouch)
+    assert up["per_scenario"] != plain["per_scenario"]
+
+
+def _plain_stand(sim):
+    from envs.booster.servo import stand_command
+
+    return stand_command("T1")
+
+
+def _stiff_crouch(sim):
+    from envs.booster.servo import stand_command
+
+    stand = stand_command("T1")
+    return stand.replace(q=np.asarray(stand.q) * 1.5)
 
 
 def test_the_anatomy_of_a_trial_that_rises_and_topples():

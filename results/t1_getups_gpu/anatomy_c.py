@@ -18,9 +18,10 @@ import numpy as np
 
 
 def summary(rows: list) -> dict:
-    """Counts and times over ``replay.anatomy`` rows."""
+    """Counts and times over ``replay.anatomy`` rows; the four counts partition the trials
+    (a trial that dipped out of standing and ended standing counts as standing)."""
     rose = [r for r in rows if r["first_standing"] is not None]
-    fell = [r for r in rose if r["lost"] is not None]
+    fell = [r for r in rose if r["lost"] is not None and not r["standing_at_end"]]
     return {"never_standing": len(rows) - len(rose),
             "stood_then_fell_forward": sum(r["tilt_when_lost"] > 0 for r in fell),
             "stood_then_fell_backward": sum(r["tilt_when_lost"] <= 0 for r in fell),

@@ -55,7 +55,7 @@ def getup(face_down: bool = True, theta=None, null: bool = False, window: float 
 
 
 def getup_trial(cfg, theta, qpos, qvel, model=None, null: bool = False,
-                trace: bool = False) -> dict:
+                trace: bool = False, after=None) -> dict:
     """One getup task trial in MuJoCo C from a start of the MJX task's sampler (the pushed
     stand, before the fall), with the MJX trial's policy: limp until the torso turns slower
     than ``cfg.still_rate`` (no sooner than ``min_fall`` s, at the latest ``max_fall`` s),
@@ -64,7 +64,9 @@ def getup_trial(cfg, theta, qpos, qvel, model=None, null: bool = False,
     ``T1GetupConfig``; ``model``: a MuJoCo C model (default: the server's). ``trace``: also
     return the per-cycle record (``up``, ``torso_pos``, ``forward_tilt``: the torso z axis'
     horizontal component along its heading, positive leaning forward; ``skill``: the skill
-    was commanding) and the cycle the skill ended (``skill_end``), for :func:`anatomy`."""
+    was commanding) and the cycle the skill ended (``skill_end``), for :func:`anatomy`.
+    ``after``: the command once the skill has ended, ``after(sim) -> MotorCommand`` (default:
+    the stand pose, as the task), to try other ways of staying up in C."""
     from envs.booster.model import build_model
     from envs.booster.servo import stand_command
     from envs.booster.sim import CSim
@@ -95,7 +97,7 @@ def getup_trial(cfg, theta, qpos, qvel, model=None, null: bool = False,
         if tgt is None:
             cmd = limp
         elif not skilled:
-            cmd = stand
+            cmd = stand if after is None or null else after(sim)
         else:
             cmd, k = CS.command(common.ROBOT, tgt[k], scl[k], sim.q), k + 1
         sim.step(cmd)
@@ -122,7 +124,8 @@ def _forward_tilt(xmat) -> float:
 
 
 def getup_task(cfg, sample_start, block: slice, theta, key, n_scenarios: int,
-               null: bool = False, processes: int | None = None, trace: bool = False) -> dict:
+               null: bool = False, processes: int | None = None, trace: bool = False,
+               after=None) -> dict:
     """The getup task's scenarios replayed in MuJoCo C, trial for trial: the keys
     ``common.mean_over_scenarios`` splits from ``key``, each scenario's start from the MJX
     task's ``sample_start`` and its model draws (``common.scenario_noise``) applied to the
@@ -130,7 +133,8 @@ def getup_task(cfg, sample_start, block: slice, theta, key, n_scenarios: int,
     the MJX evaluation's keys (means; ``fitness_min`` / ``fitness_max``) and ``per_scenario``
     fitness. ``processes``: trials run in that many spawned processes (default: one per CPU
     core, at most one per scenario; 1: in this process); the result is the same. ``trace``:
-    also ``anatomy``, :func:`anatomy` of each trial."""
+    also ``anatomy``, :func:`anatomy` of each trial. ``after``: as :func:`getup_trial`'s (a
+    picklable callable, e.g. a ``functools.partial`` of a module-level function)."""
     import jax
 
     th = np.asarray(theta, np.float64)[block]
@@ -140,7 +144,7 @@ def getup_task(cfg, sample_start, block: slice, theta, key, n_scenarios: int,
     for k in keys:
         q, v = (np.asarray(a, np.float64) for a in start(k))
         f, s = (float(a) for a in common.scenario_noise(k, cfg))
-        jobs.append((cfg, th, q, v, f, s, null, trace))
+        jobs.append((cfg, th, q, v, f, s, null, trace, after))
     n = min(processes or os.cpu_count() or 1, len(jobs))
     if n <= 1:
         trials = [_getup_job(j) for j in jobs]
@@ -195,10 +199,10 @@ def _server_model():
 def _getup_job(job) -> dict:
     """One :func:`getup_trial` of ``getup_task``, in the server's model with the scenario's
     friction and mass factors (a top-level function: spawned workers import it)."""
-    cfg, th, q, v, f, s, null, trace = job
+    cfg, th, q, v, f, s, null, trace, after = job
     base = _server_model()
     model = base if f == s == 1.0 else common.perturbed_model_c(base, f, s)
-    return getup_trial(cfg, th, q, v, model=model, null=null, trace=trace)
+    return getup_trial(cfg, th, q, v, model=model, null=null, trace=trace, after=after)
 
 
 def kick(theta=None, null: bool = False, settle: float = 0.2, seconds: float = 3.0,

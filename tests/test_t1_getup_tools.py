@@ -1,0 +1,54 @@
+"""The T1 getup study tools of results/t1_getups_gpu (anatomy in MuJoCo C, balance feedback
+after the skill, the step-size probe): their one-line errors, the anatomy summary, and one
+small run through the C replay."""
+import importlib.util
+import json
+import os
+
+import pytest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+TOOLS = os.path.join(ROOT, "results", "t1_getups_gpu")
+
+
+def _tool(name):
+    spec = importlib.util.spec_from_file_location(name, os.path.join(TOOLS, f"{name}.py"))
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def test_the_tools_refuse_bad_arguments_in_one_line():
+    with pytest.raises(SystemExit, match="--gains '1,a'"):
+        _tool("balance_c").main(["p.txt", "--gains", "1,a"])
+    with pytest.raises(SystemExit, match="need ka,kr"):
+        _tool("balance_c").main(["p.txt", "--gains", "1"])
+    with pytest.raises(SystemExit, match="--samples"):
+        _tool("step_size").main(["p.txt", "--samples", "0"])
+    with pytest.raises(SystemExit, match="--sigmas"):
+        _tool("step_size").main(["p.txt", "--sigmas", "0.1,0"])
+
+
+def test_the_anatomy_summary_counts_rising_and_toppling():
+    rows = [{"first_standing": None, "skill_end": 2.0, "lost": None, "tilt_when_lost": None,
+             "longest_standing": 0.0, "standing_at_end": False},
+            {"first_standing": 2.0, "skill_end": 2.0, "lost": 2.5, "tilt_when_lost": 0.5,
+             "longest_standing": 0.5, "standing_at_end": False},
+            {"first_standing": 2.02, "skill_end": 2.0, "lost": 2.32, "tilt_when_lost": -0.5,
+             "longest_standing": 0.3, "standing_at_end": False},
+            {"first_standing": 1.98, "skill_end": 2.0, "lost": None, "tilt_when_lost": None,
+             "longest_standing": 4.0, "standing_at_end": True}]
+    s = _tool("anatomy_c").summary(rows)
+    assert (s["never_standing"], s["stood_then_fell_forward"], s["stood_then_fell_backward"],
+            s["standing_at_end"]) == (1, 1, 1, 1)
+    assert s["first_standing_s"] == [1.98, 2.0, 2.02] and s["skill_end_s"] == [2.0]
+    assert s["standing_before_fall_s"] == [0.3, 0.5]
+
+
+def test_anatomy_c_traces_the_task_trials_in_c(t1, capsys):
+    assert _tool("anatomy_c").main(["library", "--scenarios", "2"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert len(out["trials"]) == 2
+    assert (out["never_standing"] + out["stood_then_fell_forward"]
+            + out["stood_then_fell_backward"] + out["standing_at_end"]) == 2
+    assert -6.0 <= out["fitness_c"] <= 0.0
