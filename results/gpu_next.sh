@@ -1,18 +1,21 @@
 #!/usr/bin/env bash
 # The GPU work still open after 2026-12-25, in priority order, for one device call:
 #   bash results/gpu_next.sh SECONDS        (carry .whl; on a fresh machine also
-#                                            runs/t1_getup_back_dr, runs/walk_ball)
+#                                            runs/t1_getup_back_s01, runs/walk_ball)
 # 1. The T1 back getup (issue 20 needs one learned on a GPU that stands in MuJoCo C), alone
-#    (FACES=back: 14.7 s a generation of 64 x 16 worlds on an H100 with the getup tasks'
-#    self-collision, air and 20 / 30 iterations), now with the tasks' model randomisation
-#    (friction +-10 %, torso mass +-5 % per scenario), in a fresh run folder
-#    runs/t1_getup_back_dr, cut to 75 generations so that one session's device time ends
-#    it (about 1,100 s of generations; the deadline stops a call after a checkpoint and the
-#    next call resumes), seeded from that run's generation-90 best candidate (held out on 32
-#    randomised scenarios: -4.53 in MJX and in MuJoCo C, 6 of 32 standing at the end). It ends with the held-out evaluation and the MuJoCo C replay; the
-#    robust C score is results/t1_getups_gpu/sensitivity_c.py (CPU, 5 models x 32 falls).
-#    The 2026-12-25 run without randomisation (results/t1_getups_gpu/t1_getup_back_sc)
-#    learned in MJX (-5.68 -> -3.55 best) but not in the server's model.
+#    (FACES=back), with the tasks' model randomisation (friction +-10 %, torso mass +-5 % per
+#    scenario: 15.2 s a generation of 64 x 16 worlds on an H200), seeded from the
+#    2026-12-25 run's generation-90 best candidate (held out on 32 randomised scenarios:
+#    -4.53 in MJX and in MuJoCo C, 6 of 32 standing at the end; in C it rises in all 32 at
+#    the skill's end and topples in 26), at a small step (optimizer.std_init=0.1): around
+#    that candidate, samples at 0.3 or 1 scale unit score -5.29 / -5.37 against its -4.79,
+#    at 0.1 -4.77 (results/t1_getups_gpu/step_size.py), and the seeded run at 1.0 lost it
+#    (search mean -5.32 held out after 8 generations: results/t1_getups_gpu/t1_getup_back_dr).
+#    A fresh run folder runs/t1_getup_back_s01, cut to 75 generations so that one session's
+#    device time ends it (about 1,140 s of generations; the deadline stops a call after a
+#    checkpoint and the next call resumes). It ends with the held-out evaluation (MJX and,
+#    trial for trial, MuJoCo C) and the C replay; then results/t1_getups_gpu/anatomy_c.py
+#    and sensitivity_c.py on CPU.
 # 2. With the time left, the ball walk layers (issue 16's PositionToDribble, then
 #    ApproachToKick) in runs/walk_ball, set up once from the committed run (generation 30):
 #    cp -r results/walk_runs/ball_h200_2026-12-24/walk_ball runs/walk_ball
@@ -25,7 +28,7 @@ end=$(( $(date +%s) + ${1:-560} ))
 here=$(cd "$(dirname "$0")/.." && pwd)
 cd "$here"
 INIT=results/t1_getups_gpu/t1_getup_back_sc/params/T1_GetUp_Back.g90.best.txt \
-FACES=back EVERY=2 ROOT=runs/t1_getup_back_dr EXTRA="budget.generations=75" \
+FACES=back EVERY=2 ROOT=runs/t1_getup_back_s01 EXTRA="budget.generations=75 optimizer.std_init=0.1" \
   bash results/t1_getups_gpu/run.sh $(( end - $(date +%s) ))
 left=$(( end - $(date +%s) ))
 if [ "$left" -gt 200 ]; then
