@@ -15,7 +15,9 @@
 #    device time ends it (about 1,140 s of generations; the deadline stops a call after a
 #    checkpoint and the next call resumes). It ends with the held-out evaluation (MJX and,
 #    trial for trial, MuJoCo C) and the C replay; then results/t1_getups_gpu/anatomy_c.py
-#    and sensitivity_c.py on CPU.
+#    and sensitivity_c.py on CPU. The task now stands crouched with ankle feedback after the
+#    skill (T1GetupConfig.after_*): the seed scores -2.85 in MJX, -3.43 in C there (21 / 17
+#    of 32 standing at the end), so the run's identity is new and starts from generation 0.
 # 2. With the time left, the ball walk layers (issue 16's PositionToDribble, then
 #    ApproachToKick) in runs/walk_ball, set up once from the committed run (generation 30):
 #    cp -r results/walk_runs/ball_h200_2026-12-24/walk_ball runs/walk_ball

@@ -361,23 +361,19 @@ def test_the_c_replay_traces_its_trials_without_changing_them(t1):
     assert np.mean([r["standing_at_end"] for r in rows]) == plain["standing_at_end"]
     for r in rows:
         assert r["skill_end"] > 0 and r["longest_standing"] <= 6.0
-    same = task.info["replay_c"](cur.registry.defaults, key, processes=1, after=_plain_stand)
-    assert same == plain  # ``after`` commands the cycles after the skill; the stand is the task's
-    up = task.info["replay_c"](cur.registry.defaults, key, processes=1, after=_stiff_crouch)
-    assert up["per_scenario"] != plain["per_scenario"]
+    # ``after`` commands the cycles after the skill: the plain stand is the task's with its
+    # after-skill options at 0, and differs from the default balanced crouch
+    _, flat = _layer_task("T1_GetUp_Back", 2, after_crouch_deg=0.0, after_lean_gain=0.0,
+                          after_rate_gain=0.0)
+    stood = task.info["replay_c"](cur.registry.defaults, key, processes=1, after=_plain_stand)
+    assert stood == flat.info["replay_c"](cur.registry.defaults, key, processes=1)
+    assert stood["per_scenario"] != plain["per_scenario"]
 
 
 def _plain_stand(sim):
     from envs.booster.servo import stand_command
 
     return stand_command("T1")
-
-
-def _stiff_crouch(sim):
-    from envs.booster.servo import stand_command
-
-    stand = stand_command("T1")
-    return stand.replace(q=np.asarray(stand.q) * 1.5)
 
 
 def test_the_anatomy_of_a_trial_that_rises_and_topples():
@@ -398,3 +394,44 @@ def test_the_anatomy_of_a_trial_that_rises_and_topples():
                      "forward_tilt": tilt}, 6.0)
     assert never["first_standing"] is None and never["lost"] is None
     assert not never["standing_at_end"] and never["longest_standing"] == 0.0
+
+
+# --- after the getup: the balanced crouch -------------------------------------------------
+
+def test_the_after_skill_stand_is_the_stand_at_zero_and_leans_against_a_tilt(t1):
+    from envs.booster import constants as BC
+    from envs.booster.tasks import common
+
+    stand = BC.stand_pose("T1")
+    upright = np.eye(3)
+    np.testing.assert_array_equal(common.after_skill_targets(stand, 0.0, 0.0, 0.0, upright, 0.3),
+                                  stand)
+    a = np.radians(10.0)  # leaning 10 deg forward about the torso's y axis, heading +x
+    fwd = np.array([[np.cos(a), 0, np.sin(a)], [0, 1, 0], [-np.sin(a), 0, np.cos(a)]])
+    assert common.forward_tilt(fwd) == pytest.approx(np.sin(a))
+    q = common.after_skill_targets(stand, 20.0, 1.0, 0.05, fwd, 0.2)
+    qj = common.after_skill_targets(jnp.asarray(stand, jnp.float32), 20.0, 1.0, 0.05,
+                                    jnp.asarray(fwd, jnp.float32), 0.2, jnp)
+    np.testing.assert_allclose(np.asarray(qj), q, atol=1e-6)
+    acts = BC.actuators("T1")
+    c = np.radians(20.0)
+    for side in "lr":
+        i = {j: acts.index(side + j) for j in ("le1", "le4", "le5")}
+        assert q[i["le1"]] == pytest.approx(stand[i["le1"]] - c)
+        assert q[i["le4"]] == pytest.approx(stand[i["le4"]] + 2 * c)
+        assert q[i["le5"]] == pytest.approx(stand[i["le5"]] - c + a + 0.05 * 0.2)
+    others = [k for k, n in enumerate(acts) if n[1:] not in ("le1", "le4", "le5")]
+    np.testing.assert_array_equal(q[others], stand[others])
+
+
+def test_the_after_skill_options_keep_old_runs_identity_and_refuse_bad_values(t1):
+    back = tasks.resolved_config("t1_getup_back")
+    assert (back["after_crouch_deg"], back["after_lean_gain"], back["after_rate_gain"]) == (
+        20.0, 1.0, 0.05)
+    plain = tasks.resolved_config("t1_getup_back", after_crouch_deg=0.0, after_lean_gain=0.0,
+                                  after_rate_gain=0.0)  # the runs recorded before the options
+    assert not any(k.startswith("after_") for k in plain)
+    with pytest.raises(tasks.TaskOptionError, match=r"after_crouch_deg must be in \[0, 30\]"):
+        tasks.configure("t1_getup_back", None, after_crouch_deg=40.0)
+    with pytest.raises(tasks.TaskOptionError, match="after_lean_gain must be finite"):
+        tasks.configure("t1_getup_back", None, after_lean_gain=float("nan"))

@@ -39,12 +39,17 @@ def main(argv=None):
     p.add_argument("--layer", default="T1_GetUp_Back")
     p.add_argument("--scenarios", type=int, default=32)
     p.add_argument("--seed", type=int, default=20261215)
+    p.add_argument("--option", action="append", default=[], metavar="KEY=VALUE",
+                   help="a task option over the layer's own (as eval_layer.py's), e.g. "
+                        "after_crouch_deg=0")
     a = p.parse_args(argv)
     with contextlib.redirect_stdout(io.StringIO()):
         import jax
-    from envs.tasks.build import build_layer
+    from envs.tasks.build import build_layer, parse_option
 
-    cur, layer, _, task = build_layer(a.curriculum, a.layer, scenarios=a.scenarios)
+    cur, layer, _, task = build_layer(a.curriculum, a.layer, scenarios=a.scenarios,
+                                  task_options=dict(parse_option(kv, "--option")
+                                                    for kv in a.option))
     if "replay_c" not in task.info:
         raise SystemExit(f"error: task {layer.task!r} has no MuJoCo C replay")
     theta = (cur.registry.defaults if a.params == "library"

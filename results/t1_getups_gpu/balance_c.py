@@ -6,10 +6,13 @@ with, once the skill has ended, the stand pose plus a torso-pitch feedback on th
     python results/t1_getups_gpu/balance_c.py PARAMS [--gains 0,0 1,0.1 0.5,0.05,-0.5]
         [--scenarios 32] [--seed 20261215]
 
-Gains ``ka,kr[,kh]``: ankle pitch targets + ka * pitch + kr * pitch rate, hip pitch targets
-+ kh * pitch (rad per rad, rad per rad/s; pitch = the torso's forward lean, positive
-forward; ``0,0`` is the task's plain stand). Prints one JSON line per gain set: the C score,
-trials standing at the end, and ``anatomy_c.summary``'s counts.
+Gains ``ka,kr[,kh[,crouch]]``: ankle pitch targets + ka * pitch + kr * pitch rate, hip
+pitch targets + kh * pitch (rad per rad, rad per rad/s; pitch = the torso's forward lean,
+positive forward), on a stand crouched by ``crouch`` degrees (hip pitch - c, knee + 2 c,
+ankle pitch - c: the trunk stays upright, the soles flat); ``0,0`` is the plain stand,
+``1,0.05,0,20`` the getup tasks' after-skill stand (their ``after_*`` options' defaults).
+Prints one JSON line per gain set: the C score, trials standing at the end, and
+``anatomy_c.summary``'s counts.
 """
 import argparse
 import contextlib
@@ -25,19 +28,21 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 
 def pitch_feedback(gains, sim):
-    """The stand command with the ankle (and hip) pitch targets moved against the lean."""
+    """The stand command, crouched, with the ankle pitch targets moved against the lean
+    (``common.after_skill_targets``, the getup tasks' own after-skill stand) and the hip
+    pitch targets + kh * lean."""
     from envs.booster import constants as BC
     from envs.booster.servo import stand_command
-    from envs.booster.tasks import replay
+    from envs.booster.tasks import common
 
-    ka, kr, kh = (list(gains) + [0.0, 0.0, 0.0])[:3]
+    ka, kr, kh, crouch = (list(gains) + [0.0] * 4)[:4]
     acts = BC.actuators("T1")
     stand = stand_command("T1")
-    pitch = float(np.arcsin(np.clip(replay._forward_tilt(sim.d.xmat[sim.torso]), -1, 1)))
+    R = sim.d.xmat[sim.torso].reshape(3, 3)
     rate = float(sim.d.qvel[sim.m.jnt_dofadr[sim.m.body(sim.torso).jntadr[0]] + 4])
-    q = np.array(stand.q, np.float64)
-    q[[acts.index("lle5"), acts.index("rle5")]] += ka * pitch + kr * rate
-    q[[acts.index("lle1"), acts.index("rle1")]] += kh * pitch
+    q = common.after_skill_targets(np.asarray(stand.q, np.float64), crouch, ka, kr, R, rate)
+    lean = float(np.arcsin(np.clip(common.forward_tilt(R), -1.0, 1.0)))
+    q[[acts.index("lle1"), acts.index("rle1")]] += kh * lean
     return stand.replace(q=q)
 
 
@@ -49,25 +54,30 @@ def main(argv=None):
     p.add_argument("--layer", default="T1_GetUp_Back")
     p.add_argument("--scenarios", type=int, default=32)
     p.add_argument("--seed", type=int, default=20261215)
+    p.add_argument("--option", action="append", default=[], metavar="KEY=VALUE",
+                   help="a task option over the layer's own (as eval_layer.py's), e.g. "
+                        "after_crouch_deg=0")
     a = p.parse_args(argv)
     gain_sets = []
     for g in a.gains:
         try:
             vals = tuple(float(x) for x in g.split(","))
         except ValueError:
-            raise SystemExit(f"error: --gains {g!r}: need ka,kr[,kh] numbers") from None
-        if len(vals) not in (2, 3):
-            raise SystemExit(f"error: --gains {g!r}: need ka,kr[,kh]")
+            raise SystemExit(f"error: --gains {g!r}: need ka,kr[,kh[,crouch]] numbers") from None
+        if len(vals) not in (2, 3, 4):
+            raise SystemExit(f"error: --gains {g!r}: need ka,kr[,kh[,crouch]]")
         gain_sets.append(vals)
     with contextlib.redirect_stdout(io.StringIO()):
         import jax
     from anatomy_c import summary
-    from envs.tasks.build import build_layer
+    from envs.tasks.build import build_layer, parse_option
 
-    cur, layer, _, task = build_layer(a.curriculum, a.layer, scenarios=a.scenarios)
+    cur, layer, _, task = build_layer(a.curriculum, a.layer, scenarios=a.scenarios,
+                                  task_options=dict(parse_option(kv, "--option")
+                                                    for kv in a.option))
     theta = np.asarray(cur.registry.read_param_files([a.params]))
     for g in gain_sets:
-        after = None if not any(g) else functools.partial(pitch_feedback, g)
+        after = functools.partial(pitch_feedback, g)  # "0,0": the plain stand
         out = task.info["replay_c"](theta, jax.random.PRNGKey(a.seed), trace=True, after=after)
         s = summary(out.pop("anatomy"))
         print(json.dumps({"params": a.params, "gains": g, "scenarios": a.scenarios,

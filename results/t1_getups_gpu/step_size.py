@@ -30,6 +30,9 @@ def main(argv=None):
     p.add_argument("--samples", type=int, default=8)
     p.add_argument("--scenarios", type=int, default=16)
     p.add_argument("--seed", type=int, default=20261215)
+    p.add_argument("--option", action="append", default=[], metavar="KEY=VALUE",
+                   help="a task option over the layer's own (as eval_layer.py's), e.g. "
+                        "after_crouch_deg=0")
     a = p.parse_args(argv)
     sigmas = [float(s) for s in a.sigmas.split(",")]
     if a.samples < 1 or any(not s > 0 for s in sigmas):
@@ -37,9 +40,11 @@ def main(argv=None):
     with contextlib.redirect_stdout(io.StringIO()):
         import jax
         import jax.numpy as jnp
-    from envs.tasks.build import build_layer
+    from envs.tasks.build import build_layer, parse_option
 
-    cur, layer, _, task = build_layer(a.curriculum, a.layer, scenarios=a.scenarios)
+    cur, layer, _, task = build_layer(a.curriculum, a.layer, scenarios=a.scenarios,
+                                  task_options=dict(parse_option(kv, "--option")
+                                                    for kv in a.option))
     reg = cur.registry
     seed = reg.read_param_files([a.params])
     idx = reg.indices(list(layer.selection))

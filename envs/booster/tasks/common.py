@@ -315,6 +315,39 @@ def body_record(obs: Obs) -> dict:
     return {"up": obs.torso_mat[2, 2], "torso_pos": obs.torso_pos}
 
 
+# --- after a getup: the balanced crouch ---------------------------------------------------
+
+def forward_tilt(R, xp=np):
+    """Sine of the torso's forward lean (negative: leaning back) from its world frame ``R``
+    (3, 3): the z axis' horizontal component along the heading (the x axis on the floor)."""
+    hx, hy = R[0, 0], R[1, 0]
+    return (R[0, 2] * hx + R[1, 2] * hy) / (xp.sqrt(hx * hx + hy * hy) + 1e-9)
+
+
+def _crouch_and_ankles():
+    acts = BC.actuators(ROBOT)
+    crouch, ankles = np.zeros(len(acts)), np.zeros(len(acts))
+    for side in "lr":  # hip pitch - c, knee + 2 c, ankle pitch - c: trunk upright, soles flat
+        crouch[[acts.index(side + "le1"), acts.index(side + "le4"), acts.index(side + "le5")]] = (
+            -1.0, 2.0, -1.0)
+        ankles[acts.index(side + "le5")] = 1.0
+    return crouch, ankles
+
+
+CROUCH_DIRECTION, ANKLE_PITCH = _crouch_and_ankles()
+
+
+def after_skill_targets(stand_q, crouch_deg, lean_gain, rate_gain, R, pitch_rate, xp=np):
+    """Joint targets once a getup has ended: the stand ``stand_q`` (actuator order) crouched
+    by ``crouch_deg``, the ankle pitch targets moved against the lean by ``lean_gain`` rad
+    per rad of forward lean plus ``rate_gain`` rad per rad/s of pitch rate (the torso's
+    ``R`` and body-frame y rate). All zero: ``stand_q`` exactly. Why: on the plain stand
+    every T1 back getup rose and then toppled in MuJoCo C (results/t1_getups_gpu)."""
+    lean = xp.arcsin(xp.clip(forward_tilt(R, xp), -1.0, 1.0))
+    return (stand_q + (crouch_deg * np.pi / 180.0) * CROUCH_DIRECTION
+            + ANKLE_PITCH * (lean_gain * lean + rate_gain * pitch_rate))
+
+
 # --- distances between the ball and the robot's colliders --------------------------------
 
 @dataclasses.dataclass(frozen=True)

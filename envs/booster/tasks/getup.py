@@ -11,7 +11,9 @@ under the limp stand pose (stand gains x ``fall_kp_scale`` / ``fall_kd_scale``).
 - the getup skill starts at the first cycle after ``min_fall`` s at which the torso turns
   slower than ``still_rate`` rad/s, at the latest at ``max_fall`` s, from the joint angles of
   that moment (stand gains, controller scales folded into the targets as
-  ``envs.booster.skills.command``); after the skill the robot holds the stand pose.
+  ``envs.booster.skills.command``); after the skill the robot holds the stand crouched by
+  ``after_crouch_deg`` with the ankle pitch targets moved against the torso's lean
+  (``common.after_skill_targets``: on the plain stand every getup rose and toppled).
 - fitness: the Nao's GetUp_*_Primitive fitness (``envs.tasks.fitness.getup`` of
   ``envs.tasks.measure.getup``): minus the time not standing over the ``window`` s that
   open at the skill's start, standing being ``envs.booster.skills.standing`` (torso upright
@@ -23,7 +25,7 @@ under the limp stand pose (stand gains x ``fall_kp_scale`` / ``fall_kd_scale``).
   ``getup_task`` from this task's own scenarios, trial for trial, as the task's
   ``info["replay_c"](theta, key, null=False)``).
 
-The null policy holds the stand pose (stand gains) after the fall and runs no skill.
+The null policy holds that after-skill stand (stand gains) after the fall and runs no skill.
 """
 from __future__ import annotations
 
@@ -74,6 +76,17 @@ class T1GetupConfig(common.T1TaskConfig):
     # under 5 % more or less friction or 2 % more torso mass (docs/league.md)
     friction_noise: float = 0.1
     mass_noise: float = 0.05
+    # after the skill (and in the null policy): the stand crouched by after_crouch_deg, the
+    # ankle pitch targets moved against the torso's lean (common.after_skill_targets). On
+    # the plain stand (all 0) every back getup rose and then toppled in MuJoCo C: the best
+    # learned one stayed up in 6 of 32 trials; with (20, 1, 0.05) in 17, and in 23 of 32
+    # other trials (results/t1_getups_gpu/README.md)
+    after_crouch_deg: float = 20.0
+    after_lean_gain: float = 1.0  # rad of ankle pitch per rad of forward lean
+    after_rate_gain: float = 0.05  # rad per rad/s of pitch rate
+    LEGACY_OPTIONS: ClassVar[dict] = {**common.T1TaskConfig.LEGACY_OPTIONS,
+                                      "after_crouch_deg": 0.0, "after_lean_gain": 0.0,
+                                      "after_rate_gain": 0.0}
     face_down: bool = True
     skill: str = "t1_getup_front"  # library skill (envs/skills/library/<skill>.skl)
     block: str = ""  # registry block of its parameters ("" = the skill's name)
@@ -98,6 +111,12 @@ class T1GetupConfig(common.T1TaskConfig):
                 raise ValueError(f"{name} must be (low, high) with low <= high")
         if self.window <= 0:
             raise ValueError(f"window must be > 0, got {self.window}")
+        if not 0.0 <= self.after_crouch_deg <= 30.0:
+            raise ValueError(f"after_crouch_deg must be in [0, 30] (deg), got "
+                             f"{self.after_crouch_deg}")
+        for name in ("after_lean_gain", "after_rate_gain"):
+            if not math.isfinite(getattr(self, name)):
+                raise ValueError(f"{name} must be finite, got {getattr(self, name)}")
         return dataclasses.replace(super().resolve(), block=self.block or self.skill)
 
     def skill_blocks(self) -> dict:
@@ -154,7 +173,9 @@ def build_getup(curriculum, layer, cfg: T1GetupConfig):
         new, tgt, scl = engine.step(st)
         st = jax.tree.map(lambda a, b: jnp.where(active, a, b), new, st)
         skill_cmd = common.skill_command(tgt, scl, obs.q, kp, kd)
-        stand_cmd = MotorCommand(q=stand, kp=kp, kd=kd)
+        stand_cmd = MotorCommand(q=common.after_skill_targets(
+            stand, cfg.after_crouch_deg, cfg.after_lean_gain, cfg.after_rate_gain,
+            obs.torso_mat, obs.gyro[1], jnp), kp=kp, kd=kd)
         limp = MotorCommand(q=stand, kp=kp * cfg.fall_kp_scale, kd=kd * cfg.fall_kd_scale)
         pick = jnp.where(active, 1, jnp.where(started, 0, 2))
         cmd = jax.tree.map(lambda a, b, c: jnp.where(pick == 1, a, jnp.where(pick == 0, b, c)),

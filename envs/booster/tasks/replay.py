@@ -66,7 +66,8 @@ def getup_trial(cfg, theta, qpos, qvel, model=None, null: bool = False,
     horizontal component along its heading, positive leaning forward; ``skill``: the skill
     was commanding) and the cycle the skill ended (``skill_end``), for :func:`anatomy`.
     ``after``: the command once the skill has ended, ``after(sim) -> MotorCommand`` (default:
-    the stand pose, as the task), to try other ways of staying up in C."""
+    the task's, ``common.after_skill_targets`` with the config's crouch and ankle gains), to
+    try other ways of staying up in C."""
     from envs.booster.model import build_model
     from envs.booster.servo import stand_command
     from envs.booster.sim import CSim
@@ -97,7 +98,10 @@ def getup_trial(cfg, theta, qpos, qvel, model=None, null: bool = False,
         if tgt is None:
             cmd = limp
         elif not skilled:
-            cmd = stand if after is None or null else after(sim)
+            cmd = after(sim) if after is not None and not null else stand.replace(
+                q=common.after_skill_targets(
+                    stand.q, cfg.after_crouch_deg, cfg.after_lean_gain, cfg.after_rate_gain,
+                    sim.d.xmat[sim.torso].reshape(3, 3), sim.d.qvel[root_v + 4]))
         else:
             cmd, k = CS.command(common.ROBOT, tgt[k], scl[k], sim.q), k + 1
         sim.step(cmd)
@@ -117,10 +121,8 @@ def getup_trial(cfg, theta, qpos, qvel, model=None, null: bool = False,
 
 
 def _forward_tilt(xmat) -> float:
-    """Horizontal component of the torso's z axis along the torso's heading (its x axis
-    projected on the floor): sin of the forward lean, negative leaning back."""
-    heading = np.array([xmat[0], xmat[3]])
-    return float(np.dot([xmat[2], xmat[5]], heading / (np.linalg.norm(heading) + 1e-9)))
+    """``common.forward_tilt`` of a MuJoCo C body's flat ``xmat``."""
+    return float(common.forward_tilt(np.asarray(xmat).reshape(3, 3)))
 
 
 def getup_task(cfg, sample_start, block: slice, theta, key, n_scenarios: int,
