@@ -69,10 +69,11 @@ def main(argv=None):
         gain_sets.append(vals)
     with contextlib.redirect_stdout(io.StringIO()):
         import jax
-    from anatomy_c import summary
+    from anatomy_c import summary  # this folder's (sys.path above)
+
     from envs.tasks.build import build_layer, parse_option
 
-    cur, layer, _, task = build_layer(a.curriculum, a.layer, scenarios=a.scenarios,
+    cur, _, _, task = build_layer(a.curriculum, a.layer, scenarios=a.scenarios,
                                   task_options=dict(parse_option(kv, "--option")
                                                     for kv in a.option))
     theta = np.asarray(cur.registry.read_param_files([a.params]))

@@ -68,9 +68,9 @@ def main(argv=None):
     for i, s in enumerate(sigmas):
         fs = f[1 + i * a.samples:1 + (i + 1) * a.samples]
         es = end[1 + i * a.samples:1 + (i + 1) * a.samples]
-        out[f"sigma_{s:g}"] = {"mean": float(fs.mean()),
-                               "se": float(fs.std(ddof=1) / np.sqrt(len(fs))) if len(fs) > 1 else None,
-                               "best": float(fs.max()), "standing_at_end": float(es.mean())}
+        se = float(fs.std(ddof=1) / np.sqrt(len(fs))) if len(fs) > 1 else None
+        out[f"sigma_{s:g}"] = {"mean": float(fs.mean()), "se": se, "best": float(fs.max()),
+                               "standing_at_end": float(es.mean())}
     print(json.dumps(out))
     return 0
 

@@ -59,9 +59,9 @@ def getup_trial(cfg, theta, qpos, qvel, model=None, null: bool = False,
     """One getup task trial in MuJoCo C from a start of the MJX task's sampler (the pushed
     stand, before the fall), with the MJX trial's policy: limp until the torso turns slower
     than ``cfg.still_rate`` (no sooner than ``min_fall`` s, at the latest ``max_fall`` s),
-    then the skill (``theta``: its own vector; ``null``: the stand instead), then the stand;
-    scored by ``getup.score`` over the same cycles. ``cfg``: the task's resolved
-    ``T1GetupConfig``; ``model``: a MuJoCo C model (default: the server's). ``trace``: also
+    then the skill (``theta``: its own vector; ``null``: no skill), then the task's
+    after-skill stand; scored by ``getup.score`` over the same cycles. ``cfg``: the task's
+    resolved ``T1GetupConfig``; ``model``: a MuJoCo C model (default: the server's). ``trace``: also
     return the per-cycle record (``up``, ``torso_pos``, ``forward_tilt``: the torso z axis'
     horizontal component along its heading, positive leaning forward; ``skill``: the skill
     was commanding) and the cycle the skill ended (``skill_end``), for :func:`anatomy`.
@@ -92,8 +92,6 @@ def getup_trial(cfg, theta, qpos, qvel, model=None, null: bool = False,
             if (cyc >= n_min and still) or cyc >= n_fall:
                 start, lying = cyc, abs(CS.torso_up(sim)) < G.LYING_UP
                 tgt, scl = CS.skill_targets(sk, th, sim.q)
-        if tgt is None:
-            cmd = limp
         skilled = tgt is not None and not null and k < len(tgt)
         if tgt is None:
             cmd = limp
@@ -164,7 +162,7 @@ def getup_task(cfg, sample_start, block: slice, theta, key, n_scenarios: int,
 def anatomy(trace: dict, window: float) -> dict:
     """How one traced getup trial went, in s from the skill's start: when the robot first
     stood in the scoring window (``first_standing``; None: never), when the skill ended,
-    when it first stopped standing after that (``lost``; None: it stood to the end), its
+    when it first stopped standing after first standing (``lost``; None: never), its
     forward tilt then (sin of the lean, negative: backward), and the longest standing
     stretch. Why: a getup that never rises and one that rises and topples need different
     fixes."""
@@ -173,7 +171,10 @@ def anatomy(trace: dict, window: float) -> dict:
     win = np.zeros(n, bool)
     win[start:min(start + round(window / common.CYCLE), n)] = True
     up = st & win
-    rel = lambda i: round((i + 1 - start) * common.CYCLE, 2)  # cycle i ends at (i + 1) CYCLE
+
+    def rel(i):  # cycle i ends at (i + 1) CYCLE
+        return round((i + 1 - start) * common.CYCLE, 2)
+
     first = int(np.argmax(up)) if up.any() else None
     lost = None
     if first is not None:
@@ -186,7 +187,8 @@ def anatomy(trace: dict, window: float) -> dict:
     return {"first_standing": None if first is None else rel(first),
             "skill_end": round((trace["skill_end"] - start) * common.CYCLE, 2),
             "lost": None if lost is None else rel(lost),
-            "tilt_when_lost": None if lost is None else round(float(trace["forward_tilt"][lost]), 3),
+            "tilt_when_lost": (None if lost is None
+                               else round(float(trace["forward_tilt"][lost]), 3)),
             "longest_standing": round(longest * common.CYCLE, 2),
             "standing_at_end": bool(up[win][-1]) if win.any() else False}
 
