@@ -32,24 +32,38 @@ def summary(rows: list) -> dict:
                                              for r in fell)}
 
 
-def main(argv=None):
-    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    p.add_argument("params", help="parameter file, or 'library' for the skill's defaults")
+def add_layer_arguments(p, scenarios: int = 32):
+    """The arguments these tools share: which layer of which curriculum, its scenarios and
+    seed, and task options over the layer's own."""
     p.add_argument("--curriculum", default="configs/curriculum/t1.yaml")
     p.add_argument("--layer", default="T1_GetUp_Back")
-    p.add_argument("--scenarios", type=int, default=32)
+    p.add_argument("--scenarios", type=int, default=scenarios)
     p.add_argument("--seed", type=int, default=20261215)
     p.add_argument("--option", action="append", default=[], metavar="KEY=VALUE",
                    help="a task option over the layer's own (as eval_layer.py's), e.g. "
                         "after_crouch_deg=0")
-    a = p.parse_args(argv)
+
+
+def build(a):
+    """(curriculum, layer, task) of the parsed ``add_layer_arguments``."""
     with contextlib.redirect_stdout(io.StringIO()):
-        import jax
+        import jax  # noqa: F401  (mujoco.mjx prints on import)
     from envs.tasks.build import build_layer, parse_option
 
     cur, layer, _, task = build_layer(a.curriculum, a.layer, scenarios=a.scenarios,
-                                  task_options=dict(parse_option(kv, "--option")
-                                                    for kv in a.option))
+                                      task_options=dict(parse_option(kv, "--option")
+                                                        for kv in a.option))
+    return cur, layer, task
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("params", help="parameter file, or 'library' for the skill's defaults")
+    add_layer_arguments(p)
+    a = p.parse_args(argv)
+    import jax
+
+    cur, layer, task = build(a)
     if "replay_c" not in task.info:
         raise SystemExit(f"error: task {layer.task!r} has no MuJoCo C replay")
     theta = (cur.registry.defaults if a.params == "library"

@@ -15,9 +15,7 @@ Prints one JSON line per gain set: the C score, trials standing at the end, and
 ``anatomy_c.summary``'s counts.
 """
 import argparse
-import contextlib
 import functools
-import io
 import json
 import os
 import sys
@@ -25,6 +23,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from anatomy_c import add_layer_arguments, build, summary
 
 
 def pitch_feedback(gains, sim):
@@ -50,13 +49,7 @@ def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("params")
     p.add_argument("--gains", nargs="+", default=["0,0", "1,0.1", "0.5,0.05,-0.5"])
-    p.add_argument("--curriculum", default="configs/curriculum/t1.yaml")
-    p.add_argument("--layer", default="T1_GetUp_Back")
-    p.add_argument("--scenarios", type=int, default=32)
-    p.add_argument("--seed", type=int, default=20261215)
-    p.add_argument("--option", action="append", default=[], metavar="KEY=VALUE",
-                   help="a task option over the layer's own (as eval_layer.py's), e.g. "
-                        "after_crouch_deg=0")
+    add_layer_arguments(p)
     a = p.parse_args(argv)
     gain_sets = []
     for g in a.gains:
@@ -67,15 +60,9 @@ def main(argv=None):
         if len(vals) not in (2, 3, 4):
             raise SystemExit(f"error: --gains {g!r}: need ka,kr[,kh[,crouch]]")
         gain_sets.append(vals)
-    with contextlib.redirect_stdout(io.StringIO()):
-        import jax
-    from anatomy_c import summary  # this folder's (sys.path above)
+    import jax
 
-    from envs.tasks.build import build_layer, parse_option
-
-    cur, _, _, task = build_layer(a.curriculum, a.layer, scenarios=a.scenarios,
-                                  task_options=dict(parse_option(kv, "--option")
-                                                    for kv in a.option))
+    cur, _, task = build(a)
     theta = np.asarray(cur.registry.read_param_files([a.params]))
     for g in gain_sets:
         after = functools.partial(pitch_feedback, g)  # "0,0": the plain stand

@@ -13,38 +13,31 @@ Prints one JSON line: the seed's score and, per step size, the samples' mean, s.
 and the share of trials standing at the end.
 """
 import argparse
-import contextlib
-import io
 import json
+import os
+import sys
 import time
 
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from anatomy_c import add_layer_arguments, build
 
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("params", help="parameter file of the candidate to sample around")
-    p.add_argument("--curriculum", default="configs/curriculum/t1.yaml")
-    p.add_argument("--layer", default="T1_GetUp_Back")
     p.add_argument("--sigmas", default="0.1,0.3,1.0")
     p.add_argument("--samples", type=int, default=8)
-    p.add_argument("--scenarios", type=int, default=16)
-    p.add_argument("--seed", type=int, default=20261215)
-    p.add_argument("--option", action="append", default=[], metavar="KEY=VALUE",
-                   help="a task option over the layer's own (as eval_layer.py's), e.g. "
-                        "after_crouch_deg=0")
+    add_layer_arguments(p, scenarios=16)
     a = p.parse_args(argv)
     sigmas = [float(s) for s in a.sigmas.split(",")]
     if a.samples < 1 or any(not s > 0 for s in sigmas):
         raise SystemExit("error: --samples must be >= 1 and every --sigmas value > 0")
-    with contextlib.redirect_stdout(io.StringIO()):
-        import jax
-        import jax.numpy as jnp
-    from envs.tasks.build import build_layer, parse_option
+    cur, layer, task = build(a)
+    import jax
+    import jax.numpy as jnp
 
-    cur, layer, _, task = build_layer(a.curriculum, a.layer, scenarios=a.scenarios,
-                                  task_options=dict(parse_option(kv, "--option")
-                                                    for kv in a.option))
     reg = cur.registry
     seed = reg.read_param_files([a.params])
     idx = reg.indices(list(layer.selection))
