@@ -56,8 +56,26 @@ def test_kick_and_getup_measures(t1):
     z[100:] = 0.66  # stands from the end of cycle 101 (2.02 s) on
     g = gap.getup_measure(np.ones(350), np.c_[np.zeros((350, 2)), z])
     assert g["getup_time"] == pytest.approx(2.02) and g["torso_z_max"] == pytest.approx(0.66)
-    assert gap.getup_measure(np.ones(350), np.c_[np.zeros((350, 2)), np.full(350, 0.1)])[
-        "getup_time"] is None
+    # the task's window is the first 300 cycles: standing in 200 of them (100 not)
+    assert g["standing_s"] == pytest.approx(4.0) and g["standing_at_end"]
+    assert g["task_score"] == pytest.approx(-2.0)  # fitness.getup: minus the time not standing
+    lying = gap.getup_measure(np.ones(350), np.c_[np.zeros((350, 2)), np.full(350, 0.1)])
+    assert lying["getup_time"] is None and lying["standing_s"] == 0.0
+    assert lying["task_score"] == pytest.approx(-6.0) and not lying["standing_at_end"]
+
+
+def test_the_getup_stand_after_the_skill(t1):
+    """``--getup-stand``: the getup tasks' after-skill stand (their config's defaults) or the
+    plain stand; anything else a one-line error."""
+    from envs.booster.tasks.getup import T1GetupConfig
+
+    d = T1GetupConfig()
+    assert gap.getup_after("task") == (d.after_crouch_deg, d.after_lean_gain, d.after_rate_gain)
+    assert gap.getup_after("task") != (0.0, 0.0, 0.0)
+    assert gap.getup_after("plain") == (0.0, 0.0, 0.0)
+    assert gap.load_params(getup_stand="plain").getup_after == (0.0, 0.0, 0.0)
+    with pytest.raises(gap.GapError, match="--getup-stand 'lean'"):
+        gap.getup_after("lean")
 
 
 # --- MuJoCo C ------------------------------------------------------------------------------
@@ -148,7 +166,7 @@ def test_mjx_getup_follows_c_with_self_collision_and_air(t1, tmp_path):
     with open(src) as f:
         lines = [ln.removeprefix("t1_getup_back.") for ln in f if not ln.startswith("#")]
     (tmp_path / "t1_getup_back.params").write_text("".join(lines))
-    P = gap.load_params(str(tmp_path))
+    P = gap.load_params(str(tmp_path), getup_stand="plain")
     c = gap.measure("c", P, ("getup_back",))["getup_back"]
     x = gap.measure("mjx", P, ("getup_back",))["getup_back"]
     old = gap.measure("mjx", P, ("getup_back",),

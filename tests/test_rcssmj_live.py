@@ -348,3 +348,57 @@ def test_play_cli_walks_from_a_params_folder(server, tmp_path, capsys):
     assert str(tmp_path / "T1_walk.txt") in res["policy"]
     assert res["cycles"] == 400 and res["lying"] is False and res["getups"] == 0
     assert res["moved_m"] > 0.4  # 325 cycles of walking at ~0.12 m/s
+
+
+LEARNED_BACK = "results/t1_gap_2026-12-25/params_back_best"  # the GPU run's g90 best
+LEARNED_SECONDS = 9.0  # s from the getup's start: its window, the 1 s release, 2 s standing
+
+
+@pytest.fixture(scope="module")
+def learned_back_getup(server_exe):
+    """The player of ``play.py --skill getup --params LEARNED_BACK`` (the task's after-skill
+    stand, the default) and with ``--getup-stand plain``, each placed lying on its back on
+    one server (3 s limp, as ``getup_runs``), then the player: 0.5 s lying, the getup and
+    ``LEARNED_SECONDS`` from its start; per cycle from the getup's start torso z and up_z."""
+    from envs.agents.rcssmj.policies import load_player
+
+    robot = robot_spec("T1")
+    players = {s: load_player(robot, LEARNED_BACK, "getup", getup_stand=s)
+               for s in ("task", "plain")}
+    limp = HoldPose({a: JointCommand(robot.stand[a], robot.kp[a] * 0.2, robot.kd[a] * 0.5)
+                     for a in robot.actuators}, "limp stand")
+    out = {}
+    with ServerProcess(server_exe, mode="--sequential") as srv, \
+            MonitorClient(srv.host, srv.mport) as mon, \
+            AgentClient(robot, srv.host, srv.aport, team=TEAM, unum=1) as agent:
+        agent.wait_first_perception()
+        for stand, player in players.items():
+            mon.move_agent(1, TEAM, *FIELD_START, 0.25, quat=_lying_quat(False))
+            _trace(agent, limp, LIMP)
+            player.reset()
+            n = player.lying_cycles  # lying that long (0.5 s), the getup starts
+            _, zs = _trace(agent, player, n + round(LEARNED_SECONDS / 0.02))
+            out[stand] = types.SimpleNamespace(zs=zs[n:], log=list(player.log))
+        assert srv.alive(), srv.log()
+    return out
+
+
+def test_the_learned_back_getup_gets_up_on_the_server_with_the_tasks_stand(
+        learned_back_getup):
+    """The GPU-learned back getup played by the agent (``scripts/play.py --skill getup``):
+    with the getup task's after-skill stand, released into the stand at the window's end,
+    it is up within 6 s of its start, the Player resumes its stand 7 s after the start, and
+    the robot still stands 2 s later; with the plain stand it rises and topples (never 1 s
+    upright)."""
+    task, plain = learned_back_getup["task"], learned_back_getup["plain"]
+    z_max = max(z for z, _ in task.zs)
+    print(f"\nlearned back getup, task stand: getup time {_getup_time(task.zs)}, torso z "
+          f"max {z_max:.3f} m, log {task.log}; plain stand: {_getup_time(plain.zs)}, "
+          f"log {plain.log}")
+    assert task.log == [(25, "getup back"), (25 + 350, "up")]
+    assert plain.log[0] == (25, "getup back")
+    t = _getup_time(task.zs)
+    assert t is not None and t <= GETUP_WINDOW
+    z, up = task.zs[-1]
+    assert z >= GETUP_HEIGHT and up >= math.cos(math.radians(GETUP_UP_DEG))
+    assert _getup_time(plain.zs) is None

@@ -8,6 +8,8 @@ import os
 import socket
 import threading
 
+import mujoco
+import numpy as np
 import pytest
 
 from envs.agents.rcssmj import (
@@ -506,3 +508,124 @@ def test_stand_first_holds_the_stand_before_the_skill():
 
     assert isinstance(delayed.main, Delayed)
     assert not isinstance(load_player(t1, None, "stand", stand_first=3).main, Delayed)
+
+
+# -- the after-getup stand -------------------------------------------------------------------
+def test_after_getup_stand_crouches_and_leans_the_ankles_against_the_torso():
+    """The getup tasks' after-skill stand from a perception: upright and still, the stand
+    crouched (hip and ankle pitch -c, knee +2c); a forward lean and pitch rate move only the
+    ankle pitch targets, by lean_gain rad per rad and rate_gain per rad/s; all gains zero,
+    the stand itself; bad gains, a K1 or a perception without gyro are refused."""
+    from envs.agents.rcssmj.errors import ProtocolError
+    from envs.agents.rcssmj.policies import AfterGetupStand
+
+    t1 = robot_spec("T1")
+    a = AfterGetupStand(t1)
+    assert (a.crouch_deg, a.lean_gain, a.rate_gain) == (20.0, 1.0, 0.05)
+    i = {n: t1.actuators.index(n) for n in t1.actuators}
+    still = Perception(time=0.0, torso_quat=(1.0, 0.0, 0.0, 0.0), gyro=(0.0, 0.0, 0.0))
+    d = a.targets(still) - a.stand_q
+    c = math.radians(20.0)
+    for side in "lr":
+        assert d[[i[side + "le1"], i[side + "le4"], i[side + "le5"]]] == pytest.approx(
+            [-c, 2 * c, -c])
+    others = [k for k in range(len(d)) if t1.actuators[k][1:] not in ("le1", "le4", "le5")]
+    assert np.all(d[others] == 0.0)
+    lean = 0.1  # rad, forward: the torso's z axis tipped towards its heading (+x)
+    tilted = Perception(time=0.0, torso_quat=_quat_pitch(lean), gyro=(0.0, 0.3, 0.0))
+    e = a.targets(tilted) - a.targets(still)
+    ankles = [i["lle5"], i["rle5"]]
+    assert e[ankles] == pytest.approx([lean + 0.05 * 0.3] * 2, abs=1e-9)
+    assert np.all(np.delete(e, ankles) == 0.0)
+    cmd = a(tilted)
+    assert cmd["lle5"].kp == t1.kp["lle5"] and cmd["lle5"].kd == t1.kd["lle5"]
+    assert np.all(AfterGetupStand(t1, None, 0, 0, 0).targets(tilted) == a.stand_q)
+    with pytest.raises(ValueError, match="after_crouch_deg must be in"):
+        AfterGetupStand(t1, crouch_deg=45)
+    with pytest.raises(ValueError, match="K1 has no getup"):
+        AfterGetupStand(robot_spec("K1"))
+    with pytest.raises(ProtocolError, match="gyro"):
+        a.targets(Perception(time=0.0, torso_quat=(1.0, 0.0, 0.0, 0.0)))
+
+
+def test_after_getup_stand_reads_the_perception_as_the_c_replay_reads_the_state(t1):
+    """The agent's targets from the server's sensors (the torso site's framequat and gyro in
+    a perception) equal the MuJoCo C replays' from the state (torso xmat, the free joint's
+    body-frame rate): one convention for lean and pitch rate in every place."""
+    from envs.agents.rcssmj.policies import AfterGetupStand
+    from envs.booster.model import build_model
+    from envs.booster.sim import CSim
+    from envs.booster.tasks import common
+
+    sim = CSim(build_model("T1"), "T1")
+    q = sim.d.qpos.copy()
+    root = int(sim.m.jnt_qposadr[sim.m.body(sim.torso).jntadr[0]])
+    root_v = int(sim.m.jnt_dofadr[sim.m.body(sim.torso).jntadr[0]])
+    q[root + 3:root + 7] = (0.95, 0.08, 0.28, 0.1) / np.linalg.norm((0.95, 0.08, 0.28, 0.1))
+    sim.reset(q)
+    sim.d.qvel[root_v + 3:root_v + 6] = (0.4, -1.3, 0.7)
+    mujoco.mj_forward(sim.m, sim.d)
+    quat = sim.d.sensor("torso_quat").data.copy()
+    gyro = sim.d.sensor("torso_gyro").data.copy()
+    spec = robot_spec("T1")
+    p = Perception(time=0.0, torso_quat=tuple(quat), gyro=tuple(gyro))
+    want = common.after_skill_command_c(sim, 20.0, 1.0, 0.05).q
+    got = AfterGetupStand(spec).targets(p)
+    order = [list(spec.actuators).index(a) for a in common.BC.actuators("T1")]
+    assert got[order] == pytest.approx(np.asarray(want), abs=1e-9)
+    assert common.forward_tilt(sim.d.xmat[sim.torso].reshape(3, 3)) > 0.3  # a real lean
+
+
+def test_player_holds_the_after_getup_stand_for_the_tasks_window():
+    """``load_player``: the T1's getups end with the after-getup stand, held to 6 s (300
+    cycles) from a getup's start and released over 1 s, and the Player decides then
+    (``getup_stand='task'``, the default), or with the stand 0.5 s after the skill
+    (``plain``); a Player with ``settle_cycles`` waits."""
+    from envs.agents.rcssmj.play import parser
+    from envs.agents.rcssmj.policies import AfterGetupStand, HoldPose, load_player
+
+    t1 = robot_spec("T1")
+    task = load_player(t1, None, "getup")
+    assert task.settle_cycles == 300 + 50  # the window, then 1 s of release
+    for g in task.getups.values():
+        assert isinstance(g.after, AfterGetupStand) and g.after.release_cycles == 50
+        assert g.after.hold_cycles == 300 - g.n_cycles  # to the window's end
+    assert "crouched 20 deg" in task.source
+    plain = load_player(t1, None, "getup", getup_stand="plain")
+    assert plain.settle_cycles == 0
+    assert all(isinstance(g.after, HoldPose) for g in plain.getups.values())
+    with pytest.raises(ValueError, match="unknown getup stand 'lean'"):
+        load_player(t1, None, "getup", getup_stand="lean")
+    assert load_player(robot_spec("K1"), None, "stand").getups == {}  # no K1 getups
+    assert parser().parse_args([]).getup_stand == "task"
+    assert parser().parse_args(["--getup-stand", "plain"]).getup_stand == "plain"
+    # the decision waits for settle_cycles from the getup's start
+    up = Perception(time=0.0, torso_quat=(1.0, 0.0, 0.0, 0.0))
+    front = Perception(time=0.0, torso_quat=_quat_pitch(math.pi / 2))
+    main, gf = _Stub("walk"), _Stub("front", cycles=4)
+    pl = Player(t1, main, {True: gf, False: _Stub("back", 4)}, lying_cycles=1,
+                settle_cycles=10)
+    assert pl(front) == "front" and pl.log == [(1, "getup front")]
+    assert [pl(up) for _ in range(9)] == ["front"] * 9  # 4 skill + after, to 10 from start
+    assert pl(up) == "walk" and pl.log[-1] == (11, "up")
+
+
+def test_after_getup_stand_releases_into_the_stand():
+    """``hold_cycles`` calls of the full crouch and gains, then ``release_cycles`` of a
+    linear ramp down, then the stand exactly; ``reset`` holds again; negative counts refused."""
+    from envs.agents.rcssmj.policies import AfterGetupStand
+
+    t1 = robot_spec("T1")
+    a = AfterGetupStand(t1, hold_cycles=2, release_cycles=4)
+    p = Perception(time=0.0, torso_quat=_quat_pitch(0.1), gyro=(0.0, 0.2, 0.0))
+    full = a.targets(p) - a.stand_q
+    i = t1.actuators.index("lle1")
+    got = [a(p)["lle1"].q - a.stand_q[i] for _ in range(8)]
+    assert got == pytest.approx([full[i] * f for f in (1, 1, 0.75, 0.5, 0.25, 0, 0, 0)])
+    assert a(p) == {n: JointCommand(float(a.stand_q[k]), t1.kp[n], t1.kd[n])
+                    for k, n in enumerate(t1.actuators)}
+    a.reset()
+    assert a(p)["lle1"].q - a.stand_q[i] == pytest.approx(full[i])
+    assert AfterGetupStand(t1).share() == 1.0  # no hold_cycles: for ever
+    with pytest.raises(ValueError, match="must be >= 0"):
+        AfterGetupStand(t1, hold_cycles=-1)

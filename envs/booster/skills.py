@@ -115,17 +115,20 @@ def stand_behind_ball(sim: CSim, offset, ball_xy=(1.0, 0.0)) -> None:
 
 
 def run_skill(sim: CSim, skill, theta=None, hold: float = 2.0, gain_scale: float = 1.0,
-              null: bool = False) -> dict:
+              null: bool = False, after=None) -> dict:
     """Run a skill from the current state, then hold the stand pose for `hold` s. null=True
-    holds the stand pose throughout instead (the null policy, same length). Per cycle:
-    time, torso position, torso up (z of its z axis), ball position (if any)."""
+    holds the stand pose throughout instead (the null policy, same length). ``after``:
+    the command after the skill instead, ``after(sim) -> MotorCommand`` each cycle. Per
+    cycle: time, torso position, torso up (z of its z axis), ball position (if any)."""
     tgt, scl = skill_targets(skill, theta, sim.q)
     n_hold = round(hold / CYCLE)
     has_ball = any(sim.m.body(i).name == BALL for i in range(sim.m.nbody))
     out = {"t": [], "torso_pos": [], "up": [], "ball": []}
     for k in range(len(tgt) + n_hold):
-        if null or k >= len(tgt):
+        if null or (k >= len(tgt) and after is None):
             cmd = stand_command(sim.robot)
+        elif k >= len(tgt):
+            cmd = after(sim)
         else:
             cmd = command(sim.robot, tgt[k], scl[k], sim.q, gain_scale)
         sim.step(cmd)

@@ -35,11 +35,13 @@ the end of each 20 ms cycle):
 - getup front / back (:func:`getup_measure`): the same fall everywhere, the one the server
   can make: the robot placed lying (torso at z 0.25 m pitched +-90 deg, every joint zero,
   at rest; the server's ``move3d``), 3 s (150 cycles) under the limp stand (gains x0.2 /
-  x0.5, as ``envs.booster.skills.lie_down``), then the getup skill and the stand for 7 s.
+  x0.5, as ``envs.booster.skills.lie_down``), then the getup skill and, to 7 s from its
+  start, the getup tasks' after-skill stand (``--getup-stand task``, the default: crouched,
+  ankle feedback on the lean; ``plain``: the stand).
   Getup time: ``envs.booster.skills.getup_time`` (upright within 30 deg above 85 % of the
-  stand height for 1 s), None if never; the torso's highest point; MJX and C also give
-  the getup task's score (``envs.booster.tasks.getup.score`` over the 6 s from the skill's
-  start).
+  stand height for 1 s), None if never; the torso's highest point; the seconds standing
+  in the getup task's 6 s window from the skill's start, standing at 7 s, and the task's
+  score (``envs.booster.tasks.getup.score``), all three places.
 
 Every measurement also reports ``lost_at``: when the state went non-finite (MJX can lose
 it), None if never; such cycles count as fallen. Each number comes with its ``wall_s``.
@@ -90,19 +92,38 @@ class Params:
     walk: object  # envs.walk.WalkParams
     skills: dict  # {"kick" | "getup_front" | "getup_back": compiled skill}
     sources: dict  # {what: file it came from}
+    # after a getup skill: (crouch deg, lean gain, rate gain) of
+    # envs.booster.tasks.common.after_skill_targets; (0, 0, 0) is the plain stand
+    getup_after: tuple = (0.0, 0.0, 0.0)
 
 
-def load_params(params_dir: str | None = None) -> Params:
-    """The library defaults, each overridden by its file in ``params_dir`` if there."""
+def getup_after(getup_stand: str) -> tuple:
+    """(crouch deg, lean gain, rate gain) after a getup skill: ``task``, the getup tasks'
+    (``T1GetupConfig``'s defaults); ``plain``, the stand (0, 0, 0)."""
+    from envs.booster.tasks.getup import T1GetupConfig
+
+    if getup_stand == "plain":
+        return (0.0, 0.0, 0.0)
+    if getup_stand != "task":
+        raise GapError(f"--getup-stand {getup_stand!r}: known task, plain")
+    d = T1GetupConfig()
+    return (d.after_crouch_deg, d.after_lean_gain, d.after_rate_gain)
+
+
+def load_params(params_dir: str | None = None, getup_stand: str = "task") -> Params:
+    """The library defaults, each overridden by its file in ``params_dir`` if there; after a
+    getup skill, ``getup_stand`` (:func:`getup_after`)."""
     from envs.agents.rcssmj import policies as P
 
     if params_dir is not None and not os.path.isdir(params_dir):
         raise GapError(f"--params {params_dir!r} is not a directory")
+    after = getup_after(getup_stand)
     walk, src = P.walk_params(ROBOT, P._param_path(params_dir, f"{ROBOT}_walk.txt"))
     skills, sources = {}, {"walk": src}
     for name, which in (("kick", KICK_WHICH), ("getup_front", None), ("getup_back", None)):
         skills[name], sources[name] = P.load_library_skill(ROBOT, name, params_dir, which)
-    return Params(walk, skills, sources)
+    sources["getup_stand"] = getup_stand
+    return Params(walk, skills, sources, after)
 
 
 def check_places(places) -> tuple:
@@ -177,22 +198,24 @@ def kick_measure(ball, up, torso_pos, ball0, skill_start: int) -> dict:
 
 
 def getup_measure(up, torso_pos) -> dict:
-    """Getup: ``up`` and torso per cycle from the skill's start (GETUP_SECONDS of them)."""
+    """Getup: ``up`` and torso per cycle from the skill's start (GETUP_SECONDS of them); the
+    getup task's score (``envs.booster.tasks.getup.score`` over its window from the skill's
+    start: it needs only these two, so the server has it too) and the seconds standing
+    (``envs.booster.tasks.common.standing``) in that window."""
     from envs.booster.skills import getup_time
+    from envs.booster.tasks import common, getup
 
     n = len(up)
     tr = {"t": (np.arange(n) + 1) * CYCLE, "up": np.asarray(up),
           "torso_pos": np.asarray(torso_pos)}
     z = np.asarray(torso_pos)[:, 2]
+    st = common.standing({"up": tr["up"], "torso_pos": tr["torso_pos"]})
+    window = round(getup.WINDOW / CYCLE)
     return {"getup_time": getup_time(tr, ROBOT), "torso_z_max": float(np.nanmax(z)),
-            "up_max": float(np.nanmax(up)), "lost_at": lost_at(torso_pos)}
-
-
-def _task_getup_score(up, torso_pos) -> float:
-    from envs.booster.tasks import common, getup
-
-    st = common.standing({"up": np.asarray(up), "torso_pos": np.asarray(torso_pos)})
-    return float(getup.score(st, 0.0, getup.WINDOW)[0])
+            "up_max": float(np.nanmax(up)), "lost_at": lost_at(torso_pos),
+            "task_score": float(getup.score(st, 0.0, getup.WINDOW)[0]),
+            "standing_s": round(float(np.sum(st[:window])) * CYCLE, 2),
+            "standing_at_end": bool(st[-1])}
 
 
 # --- starts (qpos on a CSim's model: our C model or the MJX variant) ----------------------
@@ -243,6 +266,7 @@ def getup_c(P: Params, face_down: bool) -> dict:
     from envs.booster.servo import stand_command
     from envs.booster.sim import CSim
     from envs.booster.skills import run_skill, skill_targets
+    from envs.booster.tasks.common import after_skill_command_c
 
     sk = P.skills["getup_front" if face_down else "getup_back"]
     sim = CSim(build_model(ROBOT), ROBOT)
@@ -251,20 +275,21 @@ def getup_c(P: Params, face_down: bool) -> dict:
     sim.run(LIMP_CYCLES * CYCLE, base.replace(kp=base.kp * LIMP_SCALE[0],
                                               kd=base.kd * LIMP_SCALE[1]))
     n = len(skill_targets(sk, None, sim.q)[0])
-    tr = run_skill(sim, sk, hold=GETUP_SECONDS - n * CYCLE)
-    return {**getup_measure(tr["up"], tr["torso_pos"]),
-            "task_score": _task_getup_score(tr["up"], tr["torso_pos"])}
+    tr = run_skill(sim, sk, hold=GETUP_SECONDS - n * CYCLE,
+                   after=lambda sim: after_skill_command_c(sim, *P.getup_after))
+    return getup_measure(tr["up"], tr["torso_pos"])
 
 
 # --- MJX (the T1 tasks' world and rollout) ------------------------------------------------
 
 def _mjx_skill_trial(with_ball: bool, sk, start, n_pre: int, pre_scale, n_cycles: int,
-                     physics=None):
+                     physics=None, after=(0.0, 0.0, 0.0)):
     """One MJX trial of the T1 tasks' kind: ``n_pre`` cycles of the stand pose with the gains
     times ``pre_scale``, then the skill from the joint angles of that moment (the tasks'
-    ``skill_command``), then the stand; ``start(sim)`` gives the first qpos on the MJX
-    variant's MjModel; ``physics``: the tasks' physics options (None: theirs). Returns the
-    record (numpy; entry i = the end of cycle i) and the first qpos."""
+    ``skill_command``), then the stand (``after``: crouch deg, lean and rate gains of
+    ``common.after_skill_targets``, as the getup tasks); ``start(sim)`` gives the first qpos
+    on the MJX variant's MjModel; ``physics``: the tasks' physics options (None: theirs).
+    Returns the record (numpy; entry i = the end of cycle i) and the first qpos."""
     import jax
     import jax.numpy as jnp
 
@@ -288,7 +313,8 @@ def _mjx_skill_trial(with_ball: bool, sk, start, n_pre: int, pre_scale, n_cycles
         new, tgt, scl = engine.step(st)
         st = jax.tree.map(lambda x, y: jnp.where(active, x, y), new, st)
         pre = cyc < n_pre
-        hold = MotorCommand(q=stand, kp=jnp.where(pre, a, 1.0) * kp,
+        q_after = common.after_skill_targets(stand, *after, obs.torso_mat, obs.gyro[1], jnp)
+        hold = MotorCommand(q=jnp.where(pre, stand, q_after), kp=jnp.where(pre, a, 1.0) * kp,
                             kd=jnp.where(pre, b, 1.0) * kd)
         cmd = jax.tree.map(lambda x, y: jnp.where(active, x, y),
                            common.skill_command(tgt, scl, obs.q, kp, kd), hold)
@@ -383,9 +409,9 @@ def getup_mjx(P: Params, face_down: bool, physics=None) -> dict:
     physics = {**T1GetupConfig.PHYSICS_DEFAULTS, **dict(physics or {})}  # the task's own
     n = LIMP_CYCLES + round(GETUP_SECONDS / CYCLE)
     rec, _ = _mjx_skill_trial(False, sk, lambda sim: lying_qpos(sim, face_down), LIMP_CYCLES,
-                              LIMP_SCALE, n, physics)
+                              LIMP_SCALE, n, physics, after=P.getup_after)
     up, pos = rec["up"][LIMP_CYCLES:], rec["torso_pos"][LIMP_CYCLES:]
-    return {**getup_measure(up, pos), "task_score": _task_getup_score(up, pos)}
+    return getup_measure(up, pos)
 
 
 # --- the server (live, RCSSServerMJ 0.2.1 on loopback) ------------------------------------
@@ -446,7 +472,13 @@ def measure_server(P: Params, which=MEASUREMENTS, walk_cycles: int = WALK_CYCLES
                    exe: str | None = None) -> dict:
     """Every measurement in ``which`` on one fresh ``--sequential`` server."""
     from envs.agents.rcssmj import AgentClient, JointCommand, MonitorClient, robot_spec
-    from envs.agents.rcssmj.policies import HoldPose, SkillPolicy, WalkPolicy, stand_policy
+    from envs.agents.rcssmj.policies import (
+        AfterGetupStand,
+        HoldPose,
+        SkillPolicy,
+        WalkPolicy,
+        stand_policy,
+    )
     from envs.agents.rcssmj.server import ServerProcess
 
     robot = robot_spec(ROBOT)
@@ -456,7 +488,9 @@ def measure_server(P: Params, which=MEASUREMENTS, walk_cycles: int = WALK_CYCLES
                                      robot.kd[a] * LIMP_SCALE[1]) for a in robot.actuators},
                     "limp stand")
     walk = WalkPolicy(robot, P.walk, (WALK_SPEED, 0.0, 0.0), source=P.sources["walk"])
-    skills = {k: SkillPolicy(robot, P.skills[k], source=P.sources[k])
+    after = AfterGetupStand(robot, stand, *P.getup_after)
+    skills = {k: SkillPolicy(robot, P.skills[k], source=P.sources[k],
+                             after=after if k.startswith("getup") else stand)
               for k in MEASUREMENTS[1:] if k in which}
     out = {}
     with ServerProcess(exe, mode="--sequential") as srv, \
@@ -516,11 +550,15 @@ ROWS = (  # (label, measurement, key)
     ("getup front: torso z max (m)", "getup_front", "torso_z_max"),
     ("getup front: state lost (non-finite) at (s from the skill's start)", "getup_front",
      "lost_at"),
+    ("getup front: standing in the task's 6 s window (s)", "getup_front", "standing_s"),
+    ("getup front: standing at 7 s", "getup_front", "standing_at_end"),
     ("getup front: t1_getup_front task score", "getup_front", "task_score"),
     ("getup back: getup time (s)", "getup_back", "getup_time"),
     ("getup back: torso z max (m)", "getup_back", "torso_z_max"),
     ("getup back: state lost (non-finite) at (s from the skill's start)", "getup_back",
      "lost_at"),
+    ("getup back: standing in the task's 6 s window (s)", "getup_back", "standing_s"),
+    ("getup back: standing at 7 s", "getup_back", "standing_at_end"),
     ("getup back: t1_getup_back task score", "getup_back", "task_score"),
 )
 TITLES = {"mjx": "MJX (ours)", "c": "MuJoCo C (ours)", "server": "RCSSServerMJ 0.2.1"}
@@ -564,6 +602,9 @@ def parser():
     p.add_argument("--walk-cycles", type=int, default=WALK_CYCLES)
     p.add_argument("--mjx-physics", default=None, metavar="JSON",
                    help='MJX physics options over the tasks\' own, e.g. \'{"iterations": 20}\'')
+    p.add_argument("--getup-stand", default="task", choices=("task", "plain"),
+                   help="after a getup skill: 'task', the getup tasks' crouched stand with "
+                        "ankle feedback; 'plain', the stand (default task)")
     p.add_argument("--json", action="store_true", help="also print every number as JSON")
     return p
 
@@ -596,7 +637,7 @@ def main(argv=None) -> int:
         if args.walk_cycles < 2:
             raise GapError(f"--walk-cycles must be >= 2, got {args.walk_cycles}")
         physics = _physics_arg(args.mjx_physics)
-        P = load_params(args.params)
+        P = load_params(args.params, args.getup_stand)
         if "mjx" in places:
             import jax
 

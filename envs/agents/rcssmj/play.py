@@ -6,7 +6,9 @@
 ``getup`` (stand, and get up when lying), ``kick`` (the kick once from where the robot
 stands, then stand; ``<params>/<model>_kick.params``). With every skill a robot that lies
 for 0.5 s runs the getup for its side (``<params>/<model>_getup_front.params``,
-``..._getup_back.params``) unless ``--no-getup``. Policies are built (and jit-compiled)
+``..._getup_back.params``) unless ``--no-getup``, then holds what the getup tasks learned
+with after the skill (``--getup-stand task``: the stand crouched, ankle feedback on the
+torso's lean, for 6 s from the skill's start; ``plain``: the stand). Policies are built (and jit-compiled)
 before connecting: the server drops an agent that is silent for 5 s in sync modes.
 The summary reports cycles, the loop's cycles per wall second, the torso at the start and
 the end (ground truth from the perceptions), the distance between them and the getups run.
@@ -20,7 +22,7 @@ import sys
 from envs.agents.rcssmj.client import AgentClient
 from envs.agents.rcssmj.errors import ProtocolError
 from envs.agents.rcssmj.perception import is_lying
-from envs.agents.rcssmj.policies import SKILLS, load_player
+from envs.agents.rcssmj.policies import GETUP_STANDS, SKILLS, load_player
 from envs.agents.rcssmj.robots import ROBOTS, robot_spec
 
 
@@ -39,6 +41,10 @@ def parser() -> argparse.ArgumentParser:
                    help="walk request: m/s forward, m/s left, rad/s (default 0.3 0 0)")
     p.add_argument("--kick-foot", default="left", choices=("left", "right"))
     p.add_argument("--no-getup", action="store_true", help="do not get up after a fall")
+    p.add_argument("--getup-stand", default="task", choices=GETUP_STANDS,
+                   help="after a getup skill: 'task', the getup tasks' crouched stand with "
+                        "ankle feedback for 6 s from the skill's start (what they learned "
+                        "with); 'plain', the stand (default task)")
     p.add_argument("--stand-first", type=int, default=0, metavar="N",
                    help="stand N cycles before the skill (time for a trainer to place the "
                         "robot and the ball on the monitor port)")
@@ -58,7 +64,8 @@ def parser() -> argparse.ArgumentParser:
 def play(args) -> dict:
     robot = robot_spec(args.robot)
     player = load_player(robot, args.params, args.skill, tuple(args.walk), args.kick_foot,
-                         getups=not args.no_getup, stand_first=args.stand_first)
+                         getups=not args.no_getup, stand_first=args.stand_first,
+                         getup_stand=args.getup_stand)
     with AgentClient(robot, args.host, args.port, args.team, args.unum, args.timeout) as ag:
         first = ag.wait_first_perception()
         stats = ag.run(player, cycles=args.cycles)

@@ -16,7 +16,9 @@ Policies map a ``Perception`` to joint commands (``actuator -> JointCommand``), 
   ``t1_getup_back``, ``t1_kick``, parameters overridden by ``<params>/<library name>.params``)
   from the perceived pose: the whole target table is computed when it starts (a skill's
   targets do not depend on sensors), each cycle commands ``q + s (t - q)`` with the stand
-  gains as ``envs.booster.skills.run_skill`` does; afterwards it holds the stand.
+  gains as ``envs.booster.skills.run_skill`` does; afterwards its ``after`` (the stand).
+- :class:`AfterGetupStand`: what the T1 getup tasks command after the skill (the stand
+  crouched, ankle feedback on the perceived lean); the Player's getups end with it.
 - :class:`Player`: the requested behaviour, and when the robot lies (torso tilted more than
   60 deg for ``lying_cycles``) the getup for the side it lies on, then the behaviour again.
 
@@ -29,9 +31,11 @@ from __future__ import annotations
 import dataclasses
 import os
 
+import mujoco
 import numpy as np
 
 from envs.agents.rcssmj.effectors import JointCommand
+from envs.agents.rcssmj.errors import ProtocolError
 from envs.agents.rcssmj.perception import is_lying
 from envs.agents.rcssmj.robots import RobotSpec
 
@@ -72,6 +76,80 @@ def stand_from_file(robot: RobotSpec, path: str) -> HoldPose:
         table[act] = line.value
     return HoldPose({a: JointCommand(q[a], kp[a], kd[a]) for a in robot.actuators},
                     source=path)
+
+
+class AfterGetupStand:
+    """Policy: what the T1 getup tasks command once a getup skill has ended -- ``stand``'s
+    pose crouched by ``crouch_deg`` with the ankle pitch targets moved against the torso's
+    perceived lean (``torso_quat``) and pitch rate (``gyro``, the torso frame), by
+    ``envs.booster.tasks.common.after_skill_targets``, the one function the MJX task, its
+    null policy and its MuJoCo C replay use; ``stand``'s gains. The defaults are the tasks'
+    (``T1GetupConfig``); all zero is ``stand`` exactly. ``hold_cycles`` (None: for ever)
+    cycles after a ``reset``, the crouch and both gains ramp down to zero over
+    ``release_cycles``, ending on ``stand``: what follows it (the Player's stand or walk)
+    then starts from the stand pose (a jump from the crouch to the stand toppled the
+    learned back getup in MuJoCo C and on the server; a 0.5 s ramp did not)."""
+
+    def __init__(self, robot: RobotSpec, stand: HoldPose | None = None,
+                 crouch_deg: float | None = None, lean_gain: float | None = None,
+                 rate_gain: float | None = None, hold_cycles: int | None = None,
+                 release_cycles: int = 0):
+        from envs.booster.tasks import common
+        from envs.booster.tasks.getup import T1GetupConfig
+
+        if robot.model != common.ROBOT:
+            raise ValueError(f"the after-getup stand is the {common.ROBOT} getup tasks'; "
+                             f"{robot.model} has no getup")
+        d = T1GetupConfig()
+        self.crouch_deg = d.after_crouch_deg if crouch_deg is None else float(crouch_deg)
+        self.lean_gain = d.after_lean_gain if lean_gain is None else float(lean_gain)
+        self.rate_gain = d.after_rate_gain if rate_gain is None else float(rate_gain)
+        T1GetupConfig(after_crouch_deg=self.crouch_deg, after_lean_gain=self.lean_gain,
+                      after_rate_gain=self.rate_gain).resolve()  # the tasks' range checks
+        self.robot, self._targets = robot, common.after_skill_targets
+        stand = stand or stand_policy(robot)
+        c = [stand.commands[a] for a in robot.actuators]
+        self.stand_q = np.array([x.q for x in c], np.float64)
+        self.kp = np.array([x.kp for x in c], np.float64)
+        self.kd = np.array([x.kd for x in c], np.float64)
+        if (hold_cycles is not None and hold_cycles < 0) or release_cycles < 0:
+            raise ValueError(f"hold_cycles {hold_cycles} / release_cycles {release_cycles} "
+                             "must be >= 0")
+        self.hold_cycles, self.release_cycles = hold_cycles, int(release_cycles)
+        self.source = (f"{stand.source}, crouched {self.crouch_deg:g} deg, ankle feedback "
+                       f"{self.lean_gain:g} / {self.rate_gain:g}")
+        if hold_cycles is not None:
+            self.source += f", released after {hold_cycles} cycles over {release_cycles}"
+        self.reset()
+
+    def share(self) -> float:
+        """How much of the crouch and the gains the next call applies: 1 while held, then
+        down to 0 over ``release_cycles``."""
+        if self.hold_cycles is None or self.k < self.hold_cycles:
+            return 1.0
+        if self.release_cycles == 0:
+            return 0.0
+        return max(0.0, 1.0 - (self.k - self.hold_cycles + 1) / self.release_cycles)
+
+    def targets(self, perception, share: float = 1.0) -> np.ndarray:
+        """Joint targets (actuator order) for this perception, crouch and gains times
+        ``share``."""
+        if perception.torso_quat is None or perception.gyro is None:
+            raise ProtocolError("the after-getup stand needs the torso orientation (quat) "
+                                "and the gyro in every perception")
+        R = np.zeros(9)
+        mujoco.mju_quat2Mat(R, np.asarray(perception.torso_quat, np.float64))
+        return self._targets(self.stand_q, share * self.crouch_deg, share * self.lean_gain,
+                             share * self.rate_gain, R.reshape(3, 3), float(perception.gyro[1]))
+
+    def __call__(self, perception) -> dict[str, JointCommand]:
+        t = self.targets(perception, self.share())
+        self.k += 1
+        return {a: JointCommand(float(t[i]), float(self.kp[i]), float(self.kd[i]))
+                for i, a in enumerate(self.robot.actuators)}
+
+    def reset(self) -> None:
+        self.k = 0
 
 
 def _check_dir(params_dir: str | None) -> None:
@@ -312,13 +390,15 @@ class Player:
     """The behaviour ``main``; when the robot has lied for ``lying_cycles`` cycles, the getup
     for its side (``getups``: {True: face-down getup, False: face-up getup}), then, once it
     stands, ``main`` again from its start (``main.reset()``; a one-shot skill such as the
-    kick resumes with what follows it, its ``after``). A getup that ends with the robot
-    still lying is retried. ``log`` lists (cycle, event) pairs."""
+    kick resumes with what follows it, its ``after``). A getup decides, ``lying_cycles``
+    after its skill and no sooner than ``settle_cycles`` after its start (what follows the
+    skill, its ``after``, runs until then), whether the robot is up; still lying, it is
+    retried. ``log`` lists (cycle, event) pairs."""
 
     def __init__(self, robot: RobotSpec, main, getups: dict | None = None,
-                 lying_cycles: int = 25, source: str | None = None):
+                 lying_cycles: int = 25, source: str | None = None, settle_cycles: int = 0):
         self.robot, self.main, self.getups = robot, main, getups or {}
-        self.lying_cycles = int(lying_cycles)
+        self.lying_cycles, self.settle_cycles = int(lying_cycles), int(settle_cycles)
         self.source = source or getattr(main, "source", "player")
         self.resume = getattr(main, "after", main)  # what runs after a getup
         self.reset()
@@ -348,8 +428,10 @@ class Player:
         if self.getup is None:
             if self.getups and self.lying_for >= self.lying_cycles:
                 self._start_getup(perception)
-        elif self.getup.done and self.getup.k >= self.getup.cycles + self.lying_cycles:
-            # the skill ran and the stand held lying_cycles: up -> resume, still lying -> again
+        elif self.getup.done and self.getup.k >= max(self.getup.cycles + self.lying_cycles,
+                                                     self.settle_cycles):
+            # the skill ran and its after held lying_cycles (and settle_cycles from its
+            # start): up -> resume, still lying -> again
             if self.lying_for == 0:
                 self.getup = None
                 if self.active is self.main:
@@ -361,16 +443,28 @@ class Player:
         return (self.getup or self.active)(perception)
 
 
+GETUP_STANDS = ("task", "plain")
+GETUP_RELEASE = 50  # cycles (1 s) over which the after-getup stand ramps to the stand
+
+
 def load_player(robot: RobotSpec, params_dir: str | None = None, skill: str = "stand",
                 walk_command=(0.3, 0.0, 0.0), kick_foot: str = "left",
-                getups: bool = True, stand_first: int = 0) -> Player:
+                getups: bool = True, stand_first: int = 0,
+                getup_stand: str = "task") -> Player:
     """What ``scripts/play.py --skill`` runs: ``stand`` (hold the stand), ``walk`` (the walk
     engine at ``walk_command``), ``getup`` (stand; lying, get up), ``kick`` (the kick once
     from the pose it starts in, then stand); with ``getups`` every one of them gets up
     after a fall (only the T1 has getup skills). ``stand_first`` cycles of stand come first
-    (time for a trainer to place the robot and the ball)."""
+    (time for a trainer to place the robot and the ball). After a getup skill,
+    ``getup_stand``: ``task`` (default) holds :class:`AfterGetupStand`, what the getup tasks
+    learned with, to the end of their scoring window (about 6 s from the skill's start),
+    releases it into the stand over ``GETUP_RELEASE`` cycles, and then the behaviour
+    resumes; ``plain``, the stand, deciding 0.5 s after the skill."""
     if skill not in SKILLS:
         raise ValueError(f"unknown skill {skill!r}; known: {', '.join(SKILLS)}")
+    if getup_stand not in GETUP_STANDS:
+        raise ValueError(f"unknown getup stand {getup_stand!r}; known: "
+                         f"{', '.join(GETUP_STANDS)}")
     stand = load_policy(robot, params_dir)
     if skill == "walk":
         main = load_walk(robot, params_dir, walk_command)
@@ -383,15 +477,31 @@ def load_player(robot: RobotSpec, params_dir: str | None = None, skill: str = "s
         main = stand
     if stand_first > 0 and main is not stand:
         main = Delayed(stand, main, stand_first)
-    table = {}
+    table, settle = {}, 0
     if getups or skill == "getup":
         try:
-            table = {True: load_skill_policy(robot, "getup_front", params_dir, after=stand),
-                     False: load_skill_policy(robot, "getup_back", params_dir, after=stand)}
+            sides = [load_skill_policy(robot, f"getup_{side}", params_dir)
+                     for side in ("front", "back")]
         except FileNotFoundError:
             if skill == "getup":
                 raise FileNotFoundError(f"no getup skills for {robot.model} "
                                         f"(envs/skills/library/{robot.model.lower()}_getup_*)"
                                         ) from None
+            sides = []
+        if sides:
+            if getup_stand == "task":
+                from envs.booster.tasks.getup import WINDOW
+
+                window = round(WINDOW / CYCLE)
+                settle = window + GETUP_RELEASE
+                for p in sides:  # held to the window's end, then released
+                    p.after = AfterGetupStand(robot, stand, hold_cycles=max(
+                        window - p.n_cycles, 0), release_cycles=GETUP_RELEASE)
+            else:
+                for p in sides:
+                    p.after = stand
+            table = {True: sides[0], False: sides[1]}
     srcs = [getattr(main, "source", skill)] + [p.source for p in table.values()]
-    return Player(robot, main, table, source="; ".join(srcs))
+    if table:
+        srcs.append(f"after a getup: {table[True].after.source}")
+    return Player(robot, main, table, source="; ".join(srcs), settle_cycles=settle)

@@ -348,6 +348,19 @@ def after_skill_targets(stand_q, crouch_deg, lean_gain, rate_gain, R, pitch_rate
             + ANKLE_PITCH * (lean_gain * lean + rate_gain * pitch_rate))
 
 
+def after_skill_command_c(sim, crouch_deg: float, lean_gain: float, rate_gain: float):
+    """:func:`after_skill_targets` as a MuJoCo C ``MotorCommand`` for ``sim``
+    (``envs.booster.sim.CSim``) in its present state, with the stand's gains: the C
+    replays' and the gap tool's after-getup stand."""
+    from envs.booster.servo import stand_command
+
+    stand = stand_command(sim.robot)
+    root_v = int(sim.m.jnt_dofadr[sim.m.body(sim.torso).jntadr[0]])
+    return stand.replace(q=after_skill_targets(
+        stand.q, crouch_deg, lean_gain, rate_gain, sim.d.xmat[sim.torso].reshape(3, 3),
+        sim.d.qvel[root_v + 4]))
+
+
 # --- distances between the ball and the robot's colliders --------------------------------
 
 @dataclasses.dataclass(frozen=True)

@@ -96,10 +96,9 @@ def getup_trial(cfg, theta, qpos, qvel, model=None, null: bool = False,
         if tgt is None:
             cmd = limp
         elif not skilled:
-            cmd = after(sim) if after is not None and not null else stand.replace(
-                q=common.after_skill_targets(
-                    stand.q, cfg.after_crouch_deg, cfg.after_lean_gain, cfg.after_rate_gain,
-                    sim.d.xmat[sim.torso].reshape(3, 3), sim.d.qvel[root_v + 4]))
+            cmd = after(sim) if after is not None and not null else (
+                common.after_skill_command_c(sim, cfg.after_crouch_deg, cfg.after_lean_gain,
+                                             cfg.after_rate_gain))
         else:
             cmd, k = CS.command(common.ROBOT, tgt[k], scl[k], sim.q), k + 1
         sim.step(cmd)
