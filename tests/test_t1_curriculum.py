@@ -350,6 +350,26 @@ def test_the_c_replay_gives_the_same_trials_in_worker_processes(t1):
     assert one == two and len(one["per_scenario"]) == 2
 
 
+def test_the_c_replay_of_a_population_is_each_candidates_own_replay(t1):
+    """``replay_c_population``: every candidate on the same scenarios, each result what
+    ``replay_c`` gives for it alone, in one worker pool."""
+    import concurrent.futures
+    import multiprocessing
+
+    cur, task = _layer_task("T1_GetUp_Back", 2)
+    key = jax.random.PRNGKey(6)
+    lib = np.asarray(cur.registry.defaults, np.float64)
+    other = lib.copy()
+    other[cur.registry.indices(["t1_getup_back"])] += 0.3 * cur.registry.scales[
+        cur.registry.indices(["t1_getup_back"])]
+    ctx = multiprocessing.get_context("spawn")
+    with concurrent.futures.ProcessPoolExecutor(2, mp_context=ctx) as pool:
+        both = task.info["replay_c_population"](np.stack([lib, other]), key, pool=pool)
+    assert both[0] == task.info["replay_c"](lib, key, processes=1)
+    assert both[1] == task.info["replay_c"](other, key, processes=1)
+    assert both[0]["per_scenario"] != both[1]["per_scenario"]
+
+
 def test_the_c_replay_traces_its_trials_without_changing_them(t1):
     """``trace=True`` adds each trial's anatomy and leaves every score as it was."""
     cur, task = _layer_task("T1_GetUp_Back", 2)

@@ -52,3 +52,28 @@ def test_anatomy_c_traces_the_task_trials_in_c(t1, capsys):
     assert (out["never_standing"] + out["stood_then_fell_forward"]
             + out["stood_then_fell_backward"] + out["standing_at_end"]) == 2
     assert -6.0 <= out["fitness_c"] <= 0.0
+
+
+def test_search_c_resumes_to_the_same_search_and_refuses_another(t1, tmp_path, capsys):
+    """search_c.py: 2 generations, then a 3rd resumed from its checkpoint, give the metrics
+    and files of 3 in one go; another configuration on that folder is refused, one line."""
+    init = os.path.join(TOOLS, "t1_getup_back_sc", "params", "T1_GetUp_Back.g90.best.txt")
+    small = ["--init", init, "--population", "4", "--scenarios", "1", "--processes", "1"]
+    tool = _tool("search_c")
+    assert tool.main([str(tmp_path / "once"), "--generations", "3", *small]) == 0
+    assert tool.main([str(tmp_path / "twice"), "--generations", "2", *small]) == 0
+    assert tool.main([str(tmp_path / "twice"), "--generations", "3", *small]) == 0
+    assert "resumed at generation 2" in capsys.readouterr().out
+
+    def rows(run):
+        with open(tmp_path / run / "metrics.jsonl") as f:
+            return [{k: v for k, v in json.loads(ln).items() if k != "seconds"} for ln in f]
+
+    assert rows("once") == rows("twice") and len(rows("once")) == 3
+    for name in ("T1_GetUp_Back.mean.txt", "T1_GetUp_Back.best.txt"):
+        assert ((tmp_path / "once" / "params" / name).read_text()
+                == (tmp_path / "twice" / "params" / name).read_text())
+    from oll.checkpoint import CheckpointError
+
+    with pytest.raises(CheckpointError, match="belongs to another run: std_init"):
+        tool.main([str(tmp_path / "twice"), "--generations", "4", *small, "--std-init", "0.2"])

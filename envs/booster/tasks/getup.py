@@ -23,7 +23,8 @@ under the limp stand pose (stand gains x ``fall_kp_scale`` / ``fall_kd_scale``).
   failed trial for every candidate alike. :func:`score` is that measurement, shared with the
   MuJoCo C replays (``envs.booster.tasks.replay``: ``getup`` from ``lie_down``'s fall,
   ``getup_task`` from this task's own scenarios, trial for trial, as the task's
-  ``info["replay_c"](theta, key, null=False)``).
+  ``info["replay_c"](theta, key, null=False)``; ``info["replay_c_population"]`` for a
+  population on the same scenarios).
 
 The null policy holds that after-skill stand (stand gains) after the fall and runs no skill.
 """
@@ -207,10 +208,12 @@ def build_getup(curriculum, layer, cfg: T1GetupConfig):
     ev = common.mean_over_scenarios(one, layer.budget.scenarios)
     replay_c = functools.partial(replay.getup_task, cfg, sample_start, sl,
                                  n_scenarios=layer.budget.scenarios)
+    replay_c_population = functools.partial(replay.getup_task_population, cfg, sample_start,
+                                            sl, n_scenarios=layer.budget.scenarios)
     return tasks.Task(layer.task, ev, layer.budget.scenarios,
                       {"skill": cfg.skill, "robot": common.ROBOT, "cycles": n_cycles,
                        "failure": cfg.failure, "sample_start": sample_start, "world": (m, mx),
-                       "replay_c": replay_c})
+                       "replay_c": replay_c, "replay_c_population": replay_c_population})
 
 
 declare_getup("t1_getup_front", face_down=True, skill="t1_getup_front")

@@ -134,28 +134,48 @@ def getup_task(cfg, sample_start, block: slice, theta, key, n_scenarios: int,
     core, at most one per scenario; 1: in this process); the result is the same. ``trace``:
     also ``anatomy``, :func:`anatomy` of each trial. ``after``: as :func:`getup_trial`'s (a
     picklable callable, e.g. a ``functools.partial`` of a module-level function)."""
+    return getup_task_population(cfg, sample_start, block, np.asarray(theta)[None], key,
+                                 n_scenarios, null, processes, trace, after)[0]
+
+
+def getup_task_population(cfg, sample_start, block: slice, thetas, key, n_scenarios: int,
+                          null: bool = False, processes: int | None = None,
+                          trace: bool = False, after=None, pool=None) -> list[dict]:
+    """:func:`getup_task` for each row of ``thetas`` (P, n), every candidate on the same
+    scenarios (as an MJX generation), all P x n_scenarios trials in one map; ``pool``: an
+    executor to reuse (e.g. a search's, spawned once), else one is made as
+    :func:`getup_task` says. One dict per candidate."""
     import jax
 
-    th = np.asarray(theta, np.float64)[block]
+    thetas = np.atleast_2d(np.asarray(thetas, np.float64))
     keys = jax.random.split(key, n_scenarios)
     start = jax.jit(sample_start)
-    jobs = []
+    starts = []
     for k in keys:
         q, v = (np.asarray(a, np.float64) for a in start(k))
         f, s = (float(a) for a in common.scenario_noise(k, cfg))
-        jobs.append((cfg, th, q, v, f, s, null, trace, after))
+        starts.append((q, v, f, s))
+    jobs = [(cfg, th[block], q, v, f, s, null, trace, after)
+            for th in thetas for q, v, f, s in starts]
     n = min(processes or os.cpu_count() or 1, len(jobs))
-    if n <= 1:
+    if pool is not None:
+        trials = list(pool.map(_getup_job, jobs))
+    elif n <= 1:
         trials = [_getup_job(j) for j in jobs]
     else:
         ctx = multiprocessing.get_context("spawn")  # never fork a process that holds jax
         with concurrent.futures.ProcessPoolExecutor(n, mp_context=ctx) as pool:
             trials = list(pool.map(_getup_job, jobs))
-    out = {key: float(np.mean([t[key] for t in trials])) for key in trials[0] if key != "trace"}
-    per = [t["fitness"] for t in trials]
-    if trace:
-        out["anatomy"] = [anatomy(t["trace"], cfg.window) for t in trials]
-    return dict(out, fitness_min=min(per), fitness_max=max(per), per_scenario=per)
+    results = []
+    for i in range(len(thetas)):
+        mine = trials[i * n_scenarios:(i + 1) * n_scenarios]
+        out = {k: float(np.mean([t[k] for t in mine])) for k in mine[0] if k != "trace"}
+        per = [t["fitness"] for t in mine]
+        if trace:
+            out["anatomy"] = [anatomy(t["trace"], cfg.window) for t in mine]
+        results.append(dict(out, fitness_min=min(per), fitness_max=max(per),
+                            per_scenario=per))
+    return results
 
 
 def anatomy(trace: dict, window: float) -> dict:
