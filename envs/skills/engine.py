@@ -158,9 +158,15 @@ def skill_table(skill: CompiledSkill, theta=None, q0=None, dt: float = DEFAULT_D
     target into cycles where the MJX trial already stands."""
     th = skill.defaults if theta is None else theta
     n = int(round(skill.duration(th, dt) / dt)) + 1
-    t, s, d = (np.asarray(x) for x in run_open_loop(skill, th, q0, n, dt, n_joints))
+    # run a whole number of TABLE_BUCKET cycles (one compile per bucket, not one per
+    # candidate length) and cut at n: the same table
+    run = -(-n // TABLE_BUCKET) * TABLE_BUCKET
+    t, s, d = (np.asarray(x)[:n] for x in run_open_loop(skill, th, q0, run, dt, n_joints))
     n = int(np.argmax(d)) + 1 if d.any() else len(d)
     return t[:n], s[:n]
+
+
+TABLE_BUCKET = 32  # cycles: skill_table's run lengths are multiples of it
 
 
 _OPEN_LOOP_CACHE: dict = {}

@@ -39,11 +39,10 @@ def getup(face_down: bool = True, theta=None, null: bool = False, window: float 
     from envs.booster.model import build_model
     from envs.booster.sim import CSim
     from envs.booster.tasks import getup as G
-    from envs.skills.compiler import load_skill
 
     window = G.WINDOW if window is None else window
     name = skill or ("t1_getup_front" if face_down else "t1_getup_back")
-    sk = load_skill(name, robot=common.ROBOT)
+    sk = library_skill(name)
     sim = CSim(build_model(common.ROBOT), common.ROBOT)
     CS.lie_down(sim, face_down)
     n_skill = len(CS.skill_targets(sk, theta, sim.q)[0])
@@ -72,9 +71,8 @@ def getup_trial(cfg, theta, qpos, qvel, model=None, null: bool = False,
     from envs.booster.servo import stand_command
     from envs.booster.sim import CSim
     from envs.booster.tasks import getup as G
-    from envs.skills.compiler import load_skill
 
-    sk = load_skill(cfg.skill, robot=common.ROBOT)
+    sk = library_skill(cfg.skill)
     th = sk.defaults if theta is None else np.asarray(theta, np.float64)
     sim = CSim(model if model is not None else build_model(common.ROBOT), common.ROBOT)
     sim.reset(np.asarray(qpos, np.float64))
@@ -213,6 +211,17 @@ def anatomy(trace: dict, window: float) -> dict:
 
 
 @functools.cache
+def library_skill(name: str):
+    """The T1 library skill ``name``, loaded once per process: the engine compiles its
+    target table once per skill object, so a fresh load per trial compiled (and kept) a
+    new program every trial (memory that grows with every trial). Read only:
+    ``theta`` is passed beside it."""
+    from envs.skills.compiler import load_skill
+
+    return load_skill(name, robot=common.ROBOT)
+
+
+@functools.cache
 def _server_model():
     from envs.booster.model import build_model
 
@@ -236,9 +245,8 @@ def kick(theta=None, null: bool = False, settle: float = 0.2, seconds: float = 3
     from envs.booster.servo import stand_command
     from envs.booster.sim import CSim
     from envs.booster.tasks import kick as K
-    from envs.skills.compiler import load_skill
 
-    sk = load_skill(skill, robot=common.ROBOT)
+    sk = library_skill(skill)
     th = sk.defaults if theta is None else np.asarray(theta, np.float64)
     sim = CSim(build_model(common.ROBOT, with_ball=True), common.ROBOT)
     CS.stand_behind_ball(sim, sk.tables_numpy(th)[1])
