@@ -19,8 +19,8 @@ these tools use 20261215.
 
 Resumable: ``OUT/checkpoints`` (orbax, ``oll.checkpoint``) after every generation; the same
 command continues from the last one, and a different configuration is refused.
-``OUT/metrics.jsonl`` has one line per generation, ``OUT/params/`` the search mean and best
-candidate as registry parameter files.
+``OUT/metrics.jsonl`` has one line per generation (rewritten from the checkpoint on resume),
+``OUT/params/`` the search mean and best candidate as registry parameter files.
 """
 import argparse
 import concurrent.futures
@@ -85,6 +85,8 @@ def main(argv=None):
     replay = task.info["replay_c_population"]
     names = list(layer.selection)
     ctx = multiprocessing.get_context("spawn")  # never fork a process that holds jax
+    with open(os.path.join(a.out, "metrics.jsonl"), "w") as log:  # the checkpoint's rows
+        log.writelines(json.dumps(row) + "\n" for row in history)
     with concurrent.futures.ProcessPoolExecutor(a.processes, mp_context=ctx) as pool, \
             open(os.path.join(a.out, "metrics.jsonl"), "a") as log:
         while int(state.generation) < a.generations:
@@ -98,10 +100,10 @@ def main(argv=None):
             row["generation"] = int(state.generation)
             row["seconds"] = round(time.perf_counter() - t0, 1)
             history.append(row)
-            log.write(json.dumps(row) + "\n")
-            log.flush()
             ckpt.save(int(state.generation), {"theta": jnp.asarray(base)}, state,
                       {"history": history})
+            log.write(json.dumps(row) + "\n")
+            log.flush()
             g = int(state.generation)
             mean = np.asarray(base, np.float64).copy()
             mean[open_idx] = opt.mean_values(state)
