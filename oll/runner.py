@@ -150,8 +150,8 @@ def _layer_result(curriculum, name, theta, opt, search, select, t0, state,
     if int(state.generation) < curriculum.layers[name].budget.generations:
         return LayerResult(name, theta, rows, state, search, finished=False)
     reg, H = curriculum.registry, curriculum.info[name].H
-    candidates = {"best": _in_bounds(reg, H, state.best_values),
-                  "mean": _in_bounds(reg, H, opt.mean_values(state))}
+    candidates = {"best": in_bounds(reg, H, state.best_values),
+                  "mean": in_bounds(reg, H, opt.mean_values(state))}
     store = theta.copy()
     store[H] = candidates[select]
     summary = dict(_summary(name, state, list(rows), opt), selected=select,
@@ -482,8 +482,8 @@ def export_latest(curriculum: Curriculum, run_dir: str, seed: int = 0,
     rows = list(meta["history"][name])[:gen]
     H = curriculum.info[name].H
     files = _write_candidates(run_dir, curriculum, name, theta, {
-        "mean": _in_bounds(reg, H, opt.mean_values(state)),
-        "best": _in_bounds(reg, H, state.best_values)}, tag=f".g{gen}",
+        "mean": in_bounds(reg, H, opt.mean_values(state)),
+        "best": in_bounds(reg, H, state.best_values)}, tag=f".g{gen}",
         note=f" after {gen} of {curriculum.layers[name].budget.generations} generations")
     if rows:
         path = os.path.join(run_dir, "curves", f"{name}.g{gen}.png")
@@ -505,7 +505,7 @@ def _summary(name, state, rows, opt) -> dict:
     }
 
 
-def _in_bounds(reg, idx, values) -> np.ndarray:
+def in_bounds(reg, idx, values) -> np.ndarray:
     """Float64 copies of optimiser values (float32, clipped there) exactly inside the bounds.
 
     A float32 bound such as 0.02 reads back as 0.0199999996 < 0.02; anything further out than

@@ -330,7 +330,7 @@ def export_stage(curriculum, run_dir, ckpt, step, meta, seed, optimizer) -> dict
     curve). Returns the first layer's entry, as for one layer, with ``stage``: every
     layer's, and ``files``: all of them."""
     from oll.logging import plot_learning_curve
-    from oll.runner import _in_bounds, _write_candidates, layer_search
+    from oll.runner import in_bounds, _write_candidates, layer_search
 
     reg = curriculum.registry
     theta = np.array(reg.defaults, np.float64)
@@ -345,8 +345,8 @@ def export_stage(curriculum, run_dir, ckpt, step, meta, seed, optimizer) -> dict
         o, _ = layer_search(curriculum, n, base, seed, optimizer, None)
         gen, H = int(state.generation), curriculum.info[n].H
         got = _write_candidates(run_dir, curriculum, n, base, {
-            "mean": _in_bounds(reg, H, o.mean_values(state)),
-            "best": _in_bounds(reg, H, state.best_values)}, tag=f".g{gen}",
+            "mean": in_bounds(reg, H, o.mean_values(state)),
+            "best": in_bounds(reg, H, state.best_values)}, tag=f".g{gen}",
             note=f" after {gen} of {curriculum.layers[n].budget.generations} generations")
         rows = list(meta["history"][n])[:gen]
         if rows:

@@ -44,7 +44,7 @@ from oll.curriculum import Curriculum, CurriculumError
 from oll.deadline import Deadline, expired
 from oll.optimize import LayerOptimizer, run_steps
 from oll.rundir import RunFolder
-from oll.runner import _digest, _in_bounds, check_search_finite, layer_search, search_digest
+from oll.runner import _digest, in_bounds, check_search_finite, layer_search, search_digest
 
 # what a study reports per run and variant; the figure's default
 FINAL_METRICS = ("best_so_far", "heldout_mean")
@@ -365,8 +365,8 @@ class _Study:
         for arm, st in zip(self.arms, states):
             H = arm.opt.problem.open_idx
             per = [jax.device_get(x) for x in st]
-            means.append([_in_bounds(reg, H, arm.opt.mean_values(s)) for s in per])
-            bests.append([_in_bounds(reg, H, s.best_values) for s in per])
+            means.append([in_bounds(reg, H, arm.opt.mean_values(s)) for s in per])
+            bests.append([in_bounds(reg, H, s.best_values) for s in per])
         held, held_metrics = self.heldout(means, heldout_seed)
         runs, variants = {}, {}
         for a, arm in enumerate(self.arms):

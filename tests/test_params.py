@@ -111,13 +111,13 @@ def test_float32_bound_values_export_and_read_back(tmp_path):
     """The optimiser works in float32: a value clipped to the bound 0.05 comes back as
     0.0500000007 or 0.0499999989; exported files must still read back, and the error for a
     value really out of bounds names that parameter."""
-    from oll.runner import _in_bounds
+    from oll.runner import in_bounds
 
     reg = make_registry()
     idx = reg.indices(["walk.height", "walk.phase"])
-    vals = _in_bounds(reg, idx, np.array([300.0, 0.05], np.float32))
+    vals = in_bounds(reg, idx, np.array([300.0, 0.05], np.float32))
     assert vals[0] == 300.0 and 0.05 <= vals[1] < 0.05 + 1e-8
-    below = _in_bounds(reg, idx, np.array([300.0, 0.05], np.float32) - np.array([0, 1e-9]))
+    below = in_bounds(reg, idx, np.array([300.0, 0.05], np.float32) - np.array([0, 1e-9]))
     assert below[1] == 0.05  # float32 rounding under the bound is clipped, nothing else
     theta = reg.defaults.copy()
     theta[idx] = vals
@@ -125,7 +125,7 @@ def test_float32_bound_values_export_and_read_back(tmp_path):
     reg.write_param_file(str(path), theta, ["walk.phase", "walk.height"])
     np.testing.assert_array_equal(reg.read_param_files([str(path)])[idx], vals)
     with pytest.raises(ValueError, match="outside their bounds"):
-        _in_bounds(reg, idx, np.array([300.0, 0.04], np.float32))
+        in_bounds(reg, idx, np.array([300.0, 0.04], np.float32))
     path.write_text("walk.height\t301\n")
     with pytest.raises(ParamError, match=r"p.txt:1: value of theta.walk.height = .*301"):
         reg.read_param_files([str(path)])

@@ -60,6 +60,7 @@ def main(argv=None):
 
     from oll.checkpoint import Checkpointer
     from oll.optimize import LayerOptimizer, Problem
+    from oll.runner import in_bounds
 
     if "replay_c_population" not in task.info:
         raise SystemExit(f"error: task {layer.task!r} has no MuJoCo C population replay")
@@ -82,8 +83,26 @@ def main(argv=None):
         history = meta["history"]
         print(f"resumed at generation {step}", flush=True)
     propose, update = jax.jit(opt.propose), jax.jit(opt.update)
-    replay = task.info["replay_c_population"]
     names = list(layer.selection)
+
+    def export(state):
+        """The search mean and best candidate as parameter files (float32 bounds made
+        readable); returns the mean."""
+        g = int(state.generation)
+        mean = np.asarray(base, np.float64).copy()
+        mean[open_idx] = in_bounds(reg, open_idx, opt.mean_values(state))
+        best = np.asarray(base, np.float64).copy()
+        best[open_idx] = in_bounds(reg, open_idx, state.best_values)
+        reg.write_param_file(os.path.join(a.out, "params", f"{a.layer}.mean.txt"), mean,
+                             names, f"layer {a.layer}: search mean after {g} generations "
+                             "(MuJoCo C)")
+        reg.write_param_file(os.path.join(a.out, "params", f"{a.layer}.best.txt"), best,
+                             names, f"layer {a.layer}: best candidate after {g} generations "
+                             f"(MuJoCo C, {float(state.best_fitness):.3f} on its "
+                             "generation's scenarios)")
+        return mean
+
+    replay = task.info["replay_c_population"]
     ctx = multiprocessing.get_context("spawn")  # never fork a process that holds jax
     with open(os.path.join(a.out, "metrics.jsonl"), "w") as log:  # the checkpoint's rows
         log.writelines(json.dumps(row) + "\n" for row in history)
@@ -104,21 +123,13 @@ def main(argv=None):
                       {"history": history})
             log.write(json.dumps(row) + "\n")
             log.flush()
-            g = int(state.generation)
-            mean = np.asarray(base, np.float64).copy()
-            mean[open_idx] = opt.mean_values(state)
-            best = np.asarray(base, np.float64).copy()
-            best[open_idx] = np.asarray(state.best_values, np.float64)
-            reg.write_param_file(os.path.join(a.out, "params", f"{a.layer}.mean.txt"), mean,
-                                 names, f"layer {a.layer}: search mean after {g} generations "
-                                 "(MuJoCo C)")
-            reg.write_param_file(os.path.join(a.out, "params", f"{a.layer}.best.txt"), best,
-                                 names, f"layer {a.layer}: best candidate after {g} "
-                                 f"generations (MuJoCo C, {float(state.best_fitness):.3f} on "
-                                 "its generation's scenarios)")
-            print(f"gen {g}: mean {row['mean']:.3f} best {row['best']:.3f} standing "
-                  f"{row['task/standing_at_end']:.2f} sigma {row['sigma']:.3f} "
-                  f"{row['seconds']} s", flush=True)
+            mean = export(state)
+            near = reg.near_bounds(open_idx, mean[open_idx])
+            print(f"gen {row['generation']}: mean {row['mean']:.3f} best {row['best']:.3f} "
+                  f"standing {row['task/standing_at_end']:.2f} sigma {row['sigma']:.3f} "
+                  f"{row['seconds']} s" + (f"; mean near bounds: {near}" if near else ""),
+                  flush=True)
+    export(state)  # also when a finished search is run again
     ckpt.close()
     return 0
 
