@@ -21,7 +21,12 @@ import pytest  # noqa: E402
 
 
 @pytest.fixture(scope="module")
-def t1():
+def t1(t1_tasks):
+    """The Booster T1's tasks registered for one test module (``t1_tasks``)."""
+
+
+@pytest.fixture(scope="module")
+def t1_tasks():
     """The Booster T1's tasks (``envs.booster.tasks``) registered for one test module, and
     the task registry as it was afterwards, so the Nao's registry tests (which count every
     declared task) see the registry they expect. The default task packages are imported

@@ -20,7 +20,7 @@ from envs.agents.rcssmj import gap
 
 
 @pytest.fixture(scope="module")
-def params():
+def params(t1):  # the tasks' after-getup stand: the T1 tasks registered
     return gap.load_params()
 
 

@@ -355,7 +355,7 @@ LEARNED_SECONDS = 9.0  # s from the getup's start: its window, the 1 s release, 
 
 
 @pytest.fixture(scope="module")
-def learned_back_getup(server_exe):
+def learned_back_getup(server_exe, t1_tasks):
     """The player of ``play.py --skill getup --params LEARNED_BACK`` (the task's after-skill
     stand, the default) and with ``--getup-stand plain``, each placed lying on its back on
     one server (3 s limp, as ``getup_runs``), then the player: 0.5 s lying, the getup and

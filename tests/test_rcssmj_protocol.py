@@ -485,7 +485,7 @@ def test_skill_policy_reads_the_params_folder(tmp_path):
         load_player(t1, None, "dance")
 
 
-def test_stand_first_holds_the_stand_before_the_skill():
+def test_stand_first_holds_the_stand_before_the_skill(t1):
     """``play.py --stand-first N``: N cycles of the stand pose, then the skill; the delayed
     kick resumes with the stand after a getup, as the kick itself does; negative N refused."""
     from envs.agents.rcssmj.play import main, parser
@@ -511,7 +511,7 @@ def test_stand_first_holds_the_stand_before_the_skill():
 
 
 # -- the after-getup stand -------------------------------------------------------------------
-def test_after_getup_stand_crouches_and_leans_the_ankles_against_the_torso():
+def test_after_getup_stand_crouches_and_leans_the_ankles_against_the_torso(t1):
     """The getup tasks' after-skill stand from a perception: upright and still, the stand
     crouched (hip and ankle pitch -c, knee +2c); a forward lean and pitch rate move only the
     ankle pitch targets, by lean_gain rad per rad and rate_gain per rad/s; all gains zero,
@@ -576,7 +576,7 @@ def test_after_getup_stand_reads_the_perception_as_the_c_replay_reads_the_state(
     assert common.forward_tilt(sim.d.xmat[sim.torso].reshape(3, 3)) > 0.3  # a real lean
 
 
-def test_player_holds_the_after_getup_stand_for_the_tasks_window():
+def test_player_holds_the_after_getup_stand_for_the_tasks_window(t1):
     """``load_player``: the T1's getups end with the after-getup stand, held to 6 s (300
     cycles) from a getup's start and released over 1 s, and the Player decides then
     (``getup_stand='task'``, the default), or with the stand 0.5 s after the skill
@@ -610,7 +610,7 @@ def test_player_holds_the_after_getup_stand_for_the_tasks_window():
     assert pl(up) == "walk" and pl.log[-1] == (11, "up")
 
 
-def test_after_getup_stand_releases_into_the_stand():
+def test_after_getup_stand_releases_into_the_stand(t1):
     """``hold_cycles`` calls of the full crouch and gains, then ``release_cycles`` of a
     linear ramp down, then the stand exactly; ``reset`` holds again; negative counts refused."""
     from envs.agents.rcssmj.policies import AfterGetupStand
