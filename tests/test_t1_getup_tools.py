@@ -54,6 +54,7 @@ def test_anatomy_c_traces_the_task_trials_in_c(t1, capsys):
     assert -6.0 <= out["fitness_c"] <= 0.0
 
 
+@pytest.mark.slow  # 30 s: six C generations and three compiles
 def test_search_c_resumes_to_the_same_search_and_refuses_another(t1, tmp_path, capsys):
     """search_c.py: 2 generations, then a 3rd resumed from its checkpoint, give the metrics
     and files of 3 in one go; another configuration on that folder is refused, one line."""
