@@ -15,6 +15,7 @@ kick of a placed ball (10.9 m in MuJoCo C). Policies are built (jit-compiled) in
 session fixtures before any agent connects: a sequential server drops an agent that is
 silent for 5 s. Each test prints what it measured.
 """
+import contextlib
 import json
 import math
 import os
@@ -268,29 +269,44 @@ def _lying_quat(down: bool):
     return (math.cos(h), 0.0, math.sin(h), 0.0)
 
 
+@contextlib.contextmanager
+def _t1_session(server_exe):
+    """(monitor, agent): a fresh ``--sequential`` server with one T1 connected; checks that
+    the server is still alive at the end."""
+    robot = robot_spec("T1")
+    with ServerProcess(server_exe, mode="--sequential") as srv, \
+            MonitorClient(srv.host, srv.mport) as mon, \
+            AgentClient(robot, srv.host, srv.aport, team=TEAM, unum=1) as agent:
+        agent.wait_first_perception()
+        yield mon, agent
+        assert srv.alive(), srv.log()
+
+
+def _place_lying(robot, mon, agent, down: bool):
+    """Place the robot lying (``move3d``) and hold the limp stand ``LIMP`` cycles; the last
+    perception."""
+    limp = HoldPose({a: JointCommand(robot.stand[a], robot.kp[a] * 0.2, robot.kd[a] * 0.5)
+                     for a in robot.actuators}, "limp stand")
+    mon.move_agent(1, TEAM, *FIELD_START, 0.25, quat=_lying_quat(down))
+    _trace(agent, limp, LIMP)
+    return agent.last
+
+
 @pytest.fixture(scope="module")
 def getup_runs(server_exe, t1_getups):
     """Each side once on one server: placed lying (``move3d``), 3 s limp, then the Player
     (stand + getups) for 7 s; per cycle torso z and up_z, and the Player's log."""
     robot = robot_spec("T1")
-    limp = HoldPose({a: JointCommand(robot.stand[a], robot.kp[a] * 0.2, robot.kd[a] * 0.5)
-                     for a in robot.actuators}, "limp stand")
     out = {}
-    with ServerProcess(server_exe, mode="--sequential") as srv, \
-            MonitorClient(srv.host, srv.mport) as mon, \
-            AgentClient(robot, srv.host, srv.aport, team=TEAM, unum=1) as agent:
-        agent.wait_first_perception()
+    with _t1_session(server_exe) as (mon, agent):
         for down in (True, False):
-            mon.move_agent(1, TEAM, *FIELD_START, 0.25, quat=_lying_quat(down))
-            _trace(agent, limp, LIMP)
-            lying = agent.last
+            lying = _place_lying(robot, mon, agent, down)
             player = Player(robot, stand_policy(robot), t1_getups, lying_cycles=5)
             t0 = time.perf_counter()
             stats, zs = _trace(agent, player, 5 + round((GETUP_WINDOW + GETUP_STAY) / 0.02))
             out[down] = types.SimpleNamespace(
                 lying=lying, zs=zs[5:], log=list(player.log), stats=stats,
                 wall=time.perf_counter() - t0, skill_cycles=t1_getups[down].cycles)
-        assert srv.alive(), srv.log()
     return out
 
 
@@ -365,21 +381,14 @@ def learned_back_getup(server_exe, t1_tasks):
     robot = robot_spec("T1")
     players = {s: load_player(robot, LEARNED_BACK, "getup", getup_stand=s)
                for s in ("task", "plain")}
-    limp = HoldPose({a: JointCommand(robot.stand[a], robot.kp[a] * 0.2, robot.kd[a] * 0.5)
-                     for a in robot.actuators}, "limp stand")
     out = {}
-    with ServerProcess(server_exe, mode="--sequential") as srv, \
-            MonitorClient(srv.host, srv.mport) as mon, \
-            AgentClient(robot, srv.host, srv.aport, team=TEAM, unum=1) as agent:
-        agent.wait_first_perception()
+    with _t1_session(server_exe) as (mon, agent):
         for stand, player in players.items():
-            mon.move_agent(1, TEAM, *FIELD_START, 0.25, quat=_lying_quat(False))
-            _trace(agent, limp, LIMP)
+            _place_lying(robot, mon, agent, False)
             player.reset()
             n = player.lying_cycles  # lying that long (0.5 s), the getup starts
             _, zs = _trace(agent, player, n + round(LEARNED_SECONDS / 0.02))
             out[stand] = types.SimpleNamespace(zs=zs[n:], log=list(player.log))
-        assert srv.alive(), srv.log()
     return out
 
 
