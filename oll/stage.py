@@ -330,7 +330,7 @@ def export_stage(curriculum, run_dir, ckpt, step, meta, seed, optimizer) -> dict
     curve). Returns the first layer's entry, as for one layer, with ``stage``: every
     layer's, and ``files``: all of them."""
     from oll.logging import plot_learning_curve
-    from oll.runner import in_bounds, _write_candidates, layer_search
+    from oll.runner import _write_candidates, in_bounds, layer_search
 
     reg = curriculum.registry
     theta = np.array(reg.defaults, np.float64)

@@ -44,7 +44,7 @@ from oll.curriculum import Curriculum, CurriculumError
 from oll.deadline import Deadline, expired
 from oll.optimize import LayerOptimizer, run_steps
 from oll.rundir import RunFolder
-from oll.runner import _digest, in_bounds, check_search_finite, layer_search, search_digest
+from oll.runner import _digest, check_search_finite, in_bounds, layer_search, search_digest
 
 # what a study reports per run and variant; the figure's default
 FINAL_METRICS = ("best_so_far", "heldout_mean")

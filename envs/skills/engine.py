@@ -157,7 +157,7 @@ def skill_table(skill: CompiledSkill, theta=None, q0=None, dt: float = DEFAULT_D
     the default parameters' run cuts a slower candidate short or holds a faster one's last
     target into cycles where the MJX trial already stands."""
     th = skill.defaults if theta is None else theta
-    n = int(round(skill.duration(th, dt) / dt)) + 1
+    n = round(skill.duration(th, dt) / dt) + 1
     # run a whole number of TABLE_BUCKET cycles (one compile per bucket, not one per
     # candidate length) and cut at n: the same table
     run = -(-n // TABLE_BUCKET) * TABLE_BUCKET

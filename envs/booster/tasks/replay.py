@@ -162,8 +162,8 @@ def getup_task_population(cfg, sample_start, block: slice, thetas, key, n_scenar
         trials = [_getup_job(j) for j in jobs]
     else:
         ctx = multiprocessing.get_context("spawn")  # never fork a process that holds jax
-        with concurrent.futures.ProcessPoolExecutor(n, mp_context=ctx) as pool:
-            trials = list(pool.map(_getup_job, jobs))
+        with concurrent.futures.ProcessPoolExecutor(n, mp_context=ctx) as own:
+            trials = list(own.map(_getup_job, jobs))
     results = []
     for i in range(len(thetas)):
         mine = trials[i * n_scenarios:(i + 1) * n_scenarios]
