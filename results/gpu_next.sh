@@ -11,8 +11,8 @@
 #    that candidate, samples at 0.3 or 1 scale unit score -5.29 / -5.37 against its -4.79,
 #    at 0.1 -4.77 (results/t1_getups_gpu/step_size.py), and the seeded run at 1.0 lost it
 #    (search mean -5.32 held out after 8 generations: results/t1_getups_gpu/t1_getup_back_dr).
-#    A fresh run folder runs/t1_getup_back_s01, cut to 75 generations so that one session's
-#    device time ends it (about 1,140 s of generations; the deadline stops a call after a
+#    A fresh run folder runs/t1_getup_back_s01, cut to GENS (default 60) generations so that
+#    one session's device time ends it with its evaluation (about 910 s of generations; the deadline stops a call after a
 #    checkpoint and the next call resumes). It ends with the held-out evaluation (MJX and,
 #    trial for trial, MuJoCo C) and the C replay; then results/t1_getups_gpu/anatomy_c.py
 #    and sensitivity_c.py on CPU. The task now stands crouched with ankle feedback after the
@@ -30,7 +30,7 @@ end=$(( $(date +%s) + ${1:-560} ))
 here=$(cd "$(dirname "$0")/.." && pwd)
 cd "$here"
 INIT=results/t1_getups_gpu/t1_getup_back_sc/params/T1_GetUp_Back.g90.best.txt \
-FACES=back EVERY=2 ROOT=runs/t1_getup_back_s01 EXTRA="budget.generations=75 optimizer.std_init=0.1" \
+FACES=back EVERY=2 ROOT=runs/t1_getup_back_s01 EXTRA="budget.generations=${GENS:-60} optimizer.std_init=0.1" \
   bash results/t1_getups_gpu/run.sh $(( end - $(date +%s) ))
 left=$(( end - $(date +%s) ))
 if [ "$left" -gt 200 ]; then

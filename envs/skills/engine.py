@@ -173,23 +173,24 @@ _OPEN_LOOP_CACHE: dict = {}
 
 
 def _open_loop_fn(skill, n_cycles, n_joints, dt):
+    """The jitted open-loop scan of `skill` over n_cycles, compiled once per skill and length."""
     key = (id(skill), n_cycles, n_joints, dt)
     hit = _OPEN_LOOP_CACHE.get(key)
     if hit is not None and hit[1] is skill:
         return hit[0]
-    if True:
-        def fn(theta, q0):
-            st = init(skill, theta, q0, n_joints=n_joints)
 
-            def body(st, _):
-                st, t, s = step(st, dt)
-                return st, (t, s, st.done)
+    def fn(theta, q0):
+        st = init(skill, theta, q0, n_joints=n_joints)
 
-            _, out = jax.lax.scan(body, st, None, length=n_cycles)
-            return out
+        def body(st, _):
+            st, t, s = step(st, dt)
+            return st, (t, s, st.done)
 
-        fn = jax.jit(fn)
-        _OPEN_LOOP_CACHE[key] = (fn, skill)  # the skill stays alive while cached
+        _, out = jax.lax.scan(body, st, None, length=n_cycles)
+        return out
+
+    fn = jax.jit(fn)
+    _OPEN_LOOP_CACHE[key] = (fn, skill)  # the skill stays alive while cached
     return fn
 
 
