@@ -1,5 +1,6 @@
 """The T1 getup study tools of results/t1_getups_gpu (anatomy in MuJoCo C, balance feedback
-after the skill, the step-size probe): their one-line errors, the anatomy summary, and one
+after the skill, the step-size probe, the stand's gains, the ramp into it, upright against
+standing): their one-line errors, the anatomy summary, and one
 small run through the C replay."""
 import importlib.util
 import json
@@ -27,6 +28,47 @@ def test_the_tools_refuse_bad_arguments_in_one_line():
         _tool("step_size").main(["p.txt", "--samples", "0"])
     with pytest.raises(SystemExit, match="--sigmas"):
         _tool("step_size").main(["p.txt", "--sigmas", "0.1,0"])
+    with pytest.raises(SystemExit, match="--ramps"):
+        _tool("ramp_c").main(["p.txt", "--ramps", "0.5", "-1"])
+    with pytest.raises(SystemExit, match="--population >= 2"):
+        _tool("stand_gains_c").main(["p.txt", "--population", "1"])
+    with pytest.raises(SystemExit, match="--crouch"):
+        _tool("upright_c").main(["p.txt", "--crouch", "40"])
+
+
+def test_the_ramp_starts_at_the_measured_pose_and_ends_at_the_tasks_stand():
+    import numpy as np
+
+    from envs.booster.model import build_model
+    from envs.booster.sim import CSim
+    from envs.booster.tasks import common
+
+    sim = CSim(build_model("T1"), "T1")
+    sim.reset()
+    sim.d.qpos[sim.J.qadr] += 0.1  # away from the stand
+    gains = (20.0, 1.0, 0.05)
+    stand = np.asarray(common.after_skill_command_c(sim, *gains).q)
+    ramp = _tool("ramp_c").RampIntoStand(0.1, gains)  # 5 cycles
+    q = [np.asarray(ramp(sim).q) for _ in range(7)]
+    np.testing.assert_allclose(q[0], sim.q)  # the pose of its first call, the skill's end
+    np.testing.assert_allclose(q[2], 0.6 * sim.q + 0.4 * stand)
+    np.testing.assert_allclose(q[5], stand)
+    np.testing.assert_allclose(q[6], stand)
+    jump = _tool("ramp_c").RampIntoStand(0.0, gains)  # 0: the task's own jump
+    np.testing.assert_allclose(np.asarray(jump(sim).q), stand)
+
+
+def test_upright_c_counts_standing_within_upright(t1, capsys):
+    assert _tool("upright_c").main([
+        os.path.join(TOOLS, "t1_getup_back_sc", "params", "T1_GetUp_Back.g90.best.txt"),
+        "--scenarios", "2", "--crouch", "20"]) == 0
+    rows = [json.loads(ln) for ln in capsys.readouterr().out.splitlines()]
+    assert [r["seed"] for r in rows] == [20261215, 20261216]
+    for r in rows:
+        assert 0 <= r["standing_at_end"] <= r["upright_at_end"] <= r["of"] == 2
+        assert r["standing_min_z"] == pytest.approx(0.566, abs=1e-3)
+    from envs.booster.tasks import replay
+    assert replay.anatomy.__name__ == "anatomy"  # the tool put it back
 
 
 def test_the_anatomy_summary_counts_rising_and_toppling():

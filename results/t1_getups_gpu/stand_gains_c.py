@@ -48,6 +48,9 @@ def main(argv=None):
     p.add_argument("--held-out-seed", type=int, default=20261216)
     add_layer_arguments(p)
     a = p.parse_args(argv)
+    if a.generations < 1 or a.population < 2:
+        raise SystemExit(f"error: need --generations >= 1 and --population >= 2, got "
+                         f"{a.generations}, {a.population}")
     import jax
     import jax.numpy as jnp
     from evosax.algorithms import CMA_ES

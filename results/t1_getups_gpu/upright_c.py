@@ -27,6 +27,8 @@ def main(argv=None):
     p.add_argument("--held-out-seed", type=int, default=20261216)
     add_layer_arguments(p)
     a = p.parse_args(argv)
+    if not all(0.0 <= c <= 30.0 for c in a.crouch):
+        raise SystemExit(f"error: --crouch: degrees in [0, 30] (the tasks' range), got {a.crouch}")
     import jax
 
     from envs.booster.skills import HEIGHT_FRACTION, UPRIGHT_DEG, stand_height
