@@ -32,9 +32,12 @@ def summary(rows: list) -> dict:
                                              for r in fell)}
 
 
-def add_layer_arguments(p, scenarios: int = 32):
+def add_layer_arguments(p, scenarios: int = 32, held_out: bool = False):
     """The arguments these tools share: which layer of which curriculum, its scenarios and
-    seed, and task options over the layer's own."""
+    seed, and task options over the layer's own; ``held_out``: also ``--held-out-seed``, the
+    second seed's trials that a tool checks its finding on."""
+    if held_out:
+        p.add_argument("--held-out-seed", type=int, default=20261216)
     p.add_argument("--curriculum", default="configs/curriculum/t1.yaml")
     p.add_argument("--layer", default="T1_GetUp_Back")
     p.add_argument("--scenarios", type=int, default=scenarios)
@@ -42,6 +45,15 @@ def add_layer_arguments(p, scenarios: int = 32):
     p.add_argument("--option", action="append", default=[], metavar="KEY=VALUE",
                    help="a task option over the layer's own (as eval_layer.py's), e.g. "
                         "after_crouch_deg=0")
+
+
+def tool_parser(doc: str, held_out: bool = False):
+    """An ArgumentParser for a tool here: described by the first line of its ``doc``, a
+    parameter file, then :func:`add_layer_arguments`."""
+    p = argparse.ArgumentParser(description=doc.split("\n")[0])
+    p.add_argument("params")
+    add_layer_arguments(p, held_out=held_out)
+    return p
 
 
 def build(a):

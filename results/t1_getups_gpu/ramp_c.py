@@ -9,7 +9,6 @@ RAMP 0 is the task's own jump to the stand.
 Prints one JSON line per seed and ramp: the C score, trials standing at the end, and how
 the others ended (``anatomy_c.summary``).
 """
-import argparse
 import json
 import os
 import sys
@@ -17,7 +16,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from anatomy_c import add_layer_arguments, build, summary
+from anatomy_c import build, summary, tool_parser
 
 
 class RampIntoStand:
@@ -39,11 +38,8 @@ class RampIntoStand:
 
 
 def main(argv=None):
-    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    p.add_argument("params")
+    p = tool_parser(__doc__, held_out=True)
     p.add_argument("--ramps", nargs="+", type=float, default=[0.0, 0.25, 0.5, 1.0])
-    p.add_argument("--held-out-seed", type=int, default=20261216)
-    add_layer_arguments(p)
     a = p.parse_args(argv)
     if any(r < 0 for r in a.ramps):
         raise SystemExit("error: --ramps: seconds >= 0")

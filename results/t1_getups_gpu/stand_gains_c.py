@@ -11,7 +11,6 @@ Prints one JSON line per generation and three at the end. Bounds: crouch [0, 30]
 ka [0, 3], kr [0, 0.3], kh [-1.5, 1.5]; candidates outside are scored clipped, minus 10 per
 scale unit outside (the layers' bound penalty idea).
 """
-import argparse
 import functools
 import json
 import os
@@ -21,7 +20,7 @@ import time
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from anatomy_c import add_layer_arguments, build, summary
+from anatomy_c import build, summary, tool_parser
 from balance_c import pitch_feedback
 
 LOWER = np.array([0.0, 0.0, 0.0, -1.5])
@@ -41,12 +40,9 @@ def score(task, theta, x, seed):
 
 
 def main(argv=None):
-    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    p.add_argument("params")
+    p = tool_parser(__doc__, held_out=True)
     p.add_argument("--generations", type=int, default=15)
     p.add_argument("--population", type=int, default=8)
-    p.add_argument("--held-out-seed", type=int, default=20261216)
-    add_layer_arguments(p)
     a = p.parse_args(argv)
     if a.generations < 1 or a.population < 2:
         raise SystemExit(f"error: need --generations >= 1 and --population >= 2, got "

@@ -7,7 +7,6 @@ the torso toward that height band, where an upright robot stops counting as stan
     python results/t1_getups_gpu/upright_c.py PARAMS [--crouch 15 20 25 30]
         [--scenarios 32] [--seed 20261215] [--held-out-seed 20261216]
 """
-import argparse
 import functools
 import json
 import os
@@ -16,16 +15,13 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from anatomy_c import add_layer_arguments, build
+from anatomy_c import build, tool_parser
 from balance_c import pitch_feedback
 
 
 def main(argv=None):
-    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    p.add_argument("params")
+    p = tool_parser(__doc__, held_out=True)
     p.add_argument("--crouch", nargs="+", type=float, default=[15.0, 20.0, 25.0, 30.0])
-    p.add_argument("--held-out-seed", type=int, default=20261216)
-    add_layer_arguments(p)
     a = p.parse_args(argv)
     if not all(0.0 <= c <= 30.0 for c in a.crouch):
         raise SystemExit(f"error: --crouch: degrees in [0, 30] (the tasks' range), got {a.crouch}")
