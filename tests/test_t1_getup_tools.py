@@ -36,7 +36,7 @@ def test_the_tools_refuse_bad_arguments_in_one_line():
         _tool("upright_c").main(["p.txt", "--crouch", "40"])
 
 
-def test_the_ramp_starts_at_the_measured_pose_and_ends_at_the_tasks_stand():
+def test_the_ramp_starts_at_the_measured_pose_and_ends_at_the_tasks_stand(t1):
     import numpy as np
 
     from envs.booster.model import build_model
