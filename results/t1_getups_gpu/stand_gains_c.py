@@ -9,7 +9,7 @@ search mean and the defaults held out on another seed's trials.
 
 Prints one JSON line per generation and three at the end. Bounds: crouch [0, 30] deg,
 ka [0, 3], kr [0, 0.3], kh [-1.5, 1.5]; candidates outside are scored clipped, minus 10 per
-scale unit outside (the layers' bound penalty idea).
+scale unit outside (linear; the layers' `optimizer.bound_penalty` is squared, in the same units).
 """
 import functools
 import json
