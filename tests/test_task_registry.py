@@ -58,10 +58,21 @@ def test_bad_options_name_the_task_and_its_fields():
         tasks.resolved_config("no_such_task")
 
 
+def _default_package_tasks() -> list[str]:
+    """The tasks declared by the default task packages (``tasks.TASK_PACKAGES``), whatever
+    other robot packages (the T1's) a test in the same worker registered meanwhile."""
+    def default(module):
+        return any(module == p or module.startswith(p + ".") for p in tasks.TASK_PACKAGES)
+
+    return [name for name, decl in tasks.declarations().items() if default(decl.build.__module__)]
+
+
 def test_every_declared_task_opens_blocks_of_the_curriculum():
     spec = _load(CUR)
     used = {l["task"]: l for l in spec["layers"]}
-    for name in tasks.declarations():
+    names = _default_package_tasks()
+    assert "kick_fast_behavior" in names and "walk_sprint" in names
+    for name in names:
         cfg = tasks.configure(name)
         assert set(cfg.blocks()) <= set(spec["blocks"]), name
         # a primitive opens its blocks; a behaviour reopens them (PLLR, CILB) or reads them
