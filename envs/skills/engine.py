@@ -21,7 +21,8 @@ Targets are clipped to the joint ranges when a keyframe sets them.
 """
 from __future__ import annotations
 
-from typing import NamedTuple, Optional, Sequence
+from collections.abc import Sequence
+from typing import NamedTuple
 
 import jax
 import jax.numpy as jnp
@@ -67,8 +68,8 @@ def _limits(n, body_type, table: JointTable = NAO):
     return jnp.asarray(lo[:n], jnp.float32), jnp.asarray(hi[:n], jnp.float32)
 
 
-def init(skill: CompiledSkill, theta=None, q0=None, *, n_joints: Optional[int] = None,
-         body_type: Optional[int] = None) -> SkillState:
+def init(skill: CompiledSkill, theta=None, q0=None, *, n_joints: int | None = None,
+         body_type: int | None = None) -> SkillState:
     """Start a skill: tables from theta (the skill's parameter vector; defaults if None),
     running targets from q0 (current joint angles, rad; the skill's initial pose if None).
     Joint order and limits are those of the skill's table (the Nao's unless compiled for
@@ -131,14 +132,14 @@ def chain_select(state: SkillState, skill_targets, next_targets):
     return jnp.where(state.done, next_targets, skill_targets)
 
 
-def run_open_loop(skill: CompiledSkill, theta=None, q0=None, n_cycles: Optional[int] = None,
-                  dt: float = DEFAULT_DT, n_joints: Optional[int] = None):
+def run_open_loop(skill: CompiledSkill, theta=None, q0=None, n_cycles: int | None = None,
+                  dt: float = DEFAULT_DT, n_joints: int | None = None):
     """Targets over time without physics (lax.scan): ((T, n) targets, (T, n) scales, (T,) done).
 
     Targets do not depend on sensors once a skill has started, so this is the whole skill;
     jitted once per (skill, length, joint count)."""
     if n_cycles is None:  # long enough for the default parameters
-        n_cycles = int(round(skill.duration(None, dt) / dt)) + 1
+        n_cycles = int(round(skill.duration(None, dt) / dt)) + 1  # noqa: RUF046 (may be a numpy scalar)
     theta = jnp.asarray(skill.defaults if theta is None else theta, jnp.float32)
     n_joints = n_joints or skill.table.n_default
     if q0 is None:
@@ -150,7 +151,7 @@ def run_open_loop(skill: CompiledSkill, theta=None, q0=None, n_cycles: Optional[
 
 
 def skill_table(skill: CompiledSkill, theta=None, q0=None, dt: float = DEFAULT_DT,
-                n_joints: Optional[int] = None):
+                n_joints: int | None = None):
     """(targets (n, H), scales (n, H)) of exactly the cycles a run of the skill commands
     with parameters ``theta``: up to and including the cycle its last keyframe ends, as the
     jitted engine's ``done`` stops it (``step`` while not done). Why: a table as long as
@@ -227,7 +228,7 @@ class SkillBank:
         return (p(s.abs_mask[:, :n], False), p(tab.targets[:, :n], 0.0),
                 p(s.scale_mask[:, :n], False), p(tab.scales[:, :n], 1.0), p(tab.waits, 0.0))
 
-    def init(self, thetas, which, q0, *, body_type: Optional[int] = None) -> SkillState:
+    def init(self, thetas, which, q0, *, body_type: int | None = None) -> SkillState:
         """thetas: one parameter vector per skill (a tuple); which: int32 index (traced ok)."""
         n = q0.shape[-1]
         parts = [self._padded(s, jnp.asarray(th, jnp.float32), n) for s, th in zip(self.skills, thetas)]
