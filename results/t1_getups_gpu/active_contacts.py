@@ -8,6 +8,7 @@ It wraps ``envs.booster.tasks.common.rollout`` so that every cycle's record also
 touching contacts, and prints one line.
 """
 import sys
+from pathlib import Path
 
 import jax
 import jax.numpy as jnp
@@ -15,6 +16,8 @@ import numpy as np
 
 from envs.booster.tasks import common
 from envs.tasks.build import build_layer
+
+T1_CURRICULUM = str(Path(__file__).resolve().parents[2] / "configs/curriculum/t1.yaml")
 
 SEEN = []
 _ROLLOUT = common.rollout
@@ -34,7 +37,7 @@ def main():
     face, n, which = sys.argv[1], int(sys.argv[2]), sys.argv[3]
     common.rollout = counting_rollout
     layer = f"T1_GetUp_{face}"
-    cur, _, _, task = build_layer("configs/curriculum/t1.yaml", layer, scenarios=n)
+    cur, _, _, task = build_layer(T1_CURRICULUM, layer, scenarios=n)
     theta = np.asarray(cur.registry.defaults, np.float32)
     if which != "library":
         theta = cur.registry.read_param_files([which], theta=theta, strict=False)

@@ -13,8 +13,11 @@ import argparse
 import contextlib
 import io
 import json
+from pathlib import Path
 
 import numpy as np
+
+T1_CURRICULUM = str(Path(__file__).resolve().parents[2] / "configs/curriculum/t1.yaml")
 
 
 def summary(rows: list) -> dict:
@@ -38,7 +41,7 @@ def add_layer_arguments(p, scenarios: int = 32, held_out: bool = False):
     second seed's trials that a tool checks its finding on."""
     if held_out:
         p.add_argument("--held-out-seed", type=int, default=20261216)
-    p.add_argument("--curriculum", default="configs/curriculum/t1.yaml")
+    p.add_argument("--curriculum", default=T1_CURRICULUM)
     p.add_argument("--layer", default="T1_GetUp_Back")
     p.add_argument("--scenarios", type=int, default=scenarios)
     p.add_argument("--seed", type=int, default=20261215)
