@@ -73,7 +73,7 @@ def __getattr__(name):
 # package attribute of that name, so once anything ran `import envs.nao.layout`,
 # `from envs.nao import layout` would give the module. Bind the function eagerly (the
 # module is light: numpy and the constants).
-from envs.nao.layout import layout  # noqa: E402
+from envs.nao.layout import layout  # noqa: E402, F401
 
 
 def stand_pose(body_type: int = 0):

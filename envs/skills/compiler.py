@@ -26,13 +26,16 @@ import difflib
 import math
 import os
 from dataclasses import dataclass
-from typing import NamedTuple, Optional
+from typing import TYPE_CHECKING, NamedTuple, Optional
 
 import numpy as np
 
 from . import language as L
 from .paramfile import read_param_files_locs
 from .tables import NAO, JointTable, table_for
+
+if TYPE_CHECKING:
+    import jax
 
 try:  # the fixed joint order lives with the robot model
     from envs.nao.constants import JOINT_NAMES_TOES
