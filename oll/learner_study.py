@@ -12,7 +12,14 @@ to whole generations) and every other structure the same total, spread over its 
 proportion to their sizes. Structures whose totals differ are refused.
 
 Each run is an ordinary training run folder (``run_dir/<structure>/<learner>/s<seed>``, so
-it resumes); the study writes ``results.json`` (per run, per structure x learner mean and
+it resumes). ``batched=True`` instead learns each layer of a structure for every learner and
+seed at once, in one program (``oll.study.run_study`` with a store per run: each run's layer
+starts from what that run learned before it), in study folders
+``run_dir/<structure>/<layer>``: one compile per layer instead of one per layer and run,
+and one batch of every run's candidates, which is how a GPU should run it. The runs are
+the same searches (their keys, ask/tell code and stores); ``merge_evaluations=False``
+makes them bit-identical to the one-by-one runs on CPU, merged they agree up to float32
+rounding of the batched physics. The study writes ``results.json`` (per run, per structure x learner mean and
 s.e., layered-vs-at-once gains), ``study.md`` and ``curves/learners.png`` (best fitness so far
 against cumulative evaluations, mean over seeds: Cherubini's Figure 2).
 """
@@ -82,13 +89,16 @@ def final_fitness(curriculum: Curriculum, layer: str, theta: np.ndarray, seed: i
 def run_learner_study(structures: Mapping[str, Curriculum], learners: Mapping[str, Mapping],
                       seeds: Sequence[int], run_dir: str, layered: str | None = None,
                       at_once: str | None = None, heldout_seed: int = 1,
-                      checkpoint_every: int = 10, progress: bool = False) -> dict:
+                      checkpoint_every: int = 10, progress: bool = False,
+                      batched: bool = False, merge_evaluations: bool = True,
+                      deadline=None) -> dict | None:
     """Run every structure x learner x seed (see the module docstring) and summarise.
 
     ``layered`` / ``at_once`` name the two structures whose gain is reported (default: the
-    first and the second). Returns the results dict also written to ``results.json``."""
-    from oll.runner import run_curriculum
-
+    first and the second). ``batched``: every layer's runs in one program (module
+    docstring). ``deadline`` (``oll.deadline.Deadline``) stops the call between epochs, each
+    checkpointed; it then returns None, and the same call resumes. Otherwise returns the
+    results dict also written to ``results.json``."""
     if not structures or not learners or not seeds:
         raise StudyError("a learner study needs structures, learners and seeds")
     totals = {n: evaluations(c) for n, c in structures.items()}
@@ -97,24 +107,24 @@ def run_learner_study(structures: Mapping[str, Curriculum], learners: Mapping[st
     finals = {n: c.order[-1] for n, c in structures.items()}
     runs, curves = {}, {}
     for sname, cur in structures.items():
-        final = finals[sname]
-        for lname, opt in learners.items():
-            for seed in seeds:
-                label = f"{sname}/{lname}/s{seed}"
-                r = run_curriculum(cur, os.path.join(run_dir, sname, lname, f"s{seed}"),
-                                   seed=int(seed), checkpoint_every=checkpoint_every,
-                                   progress=progress, tensorboard=False, optimizer=dict(opt))
-                evals, best, offset = [], [], 0
-                for layer in cur.order:
-                    rows = r.history[layer]
-                    evals += [offset + row["evaluations"] for row in rows]
-                    best += [row["best_so_far"] for row in rows]
-                    offset = evals[-1]
-                curves[label] = {"evaluations": evals, "best_so_far": best}
-                runs[label] = {"structure": sname, "learner": lname, "seed": int(seed),
-                               "evaluations": offset,
-                               "heldout": final_fitness(cur, final, r.theta, heldout_seed),
-                               "final_best_so_far": r.history[final][-1]["best_so_far"]}
+        train = _train_batched if batched else _train_one_by_one
+        out = train(cur, learners, seeds, os.path.join(run_dir, sname), checkpoint_every,
+                    progress, merge_evaluations, heldout_seed, deadline)
+        if out is None:  # stopped by the deadline
+            return None
+        for (lname, seed), (store, histories) in out.items():
+            label = f"{sname}/{lname}/s{seed}"
+            evals, best, offset = [], [], 0
+            for layer in cur.order:
+                rows = histories[layer]
+                evals += [offset + row["evaluations"] for row in rows]
+                best += [row["best_so_far"] for row in rows]
+                offset = evals[-1]
+            curves[label] = {"evaluations": evals, "best_so_far": best}
+            runs[label] = {"structure": sname, "learner": lname, "seed": int(seed),
+                           "evaluations": offset,
+                           "heldout": final_fitness(cur, finals[sname], store, heldout_seed),
+                           "final_best_so_far": histories[finals[sname]][-1]["best_so_far"]}
     names = list(structures)
     layered = layered or names[0]
     at_once = at_once or (names[1] if len(names) > 1 else None)
@@ -141,6 +151,57 @@ def run_learner_study(structures: Mapping[str, Curriculum], learners: Mapping[st
     plot_learners(curves, os.path.join(run_dir, "curves", "learners.png"), list(structures),
                   list(learners))
     return results
+
+
+def _train_one_by_one(cur, learners, seeds, run_dir, checkpoint_every, progress, _merge,
+                      _heldout_seed, deadline):
+    """{(learner, seed): (final store, {layer: rows})}, each run an ordinary training run in
+    ``run_dir/<learner>/s<seed>``; None if the deadline stopped one."""
+    from oll.runner import run_curriculum
+
+    out = {}
+    for lname, opt in learners.items():
+        for seed in seeds:
+            r = run_curriculum(cur, os.path.join(run_dir, lname, f"s{seed}"), seed=int(seed),
+                               checkpoint_every=checkpoint_every, progress=progress,
+                               tensorboard=False, optimizer=dict(opt), deadline=deadline)
+            if r.stopped:
+                return None
+            out[(lname, int(seed))] = (r.theta, {k: list(v) for k, v in r.history.items()})
+    return out
+
+
+def with_optimizer(curriculum: Curriculum, optimizer: Mapping) -> Curriculum:
+    """The curriculum with ``optimizer`` as every layer's optimiser config under the layer's
+    own entries (what ``run_curriculum(optimizer=...)`` gives each layer)."""
+    spec = dict(curriculum.spec)
+    spec["layers"] = [dict(x, optimizer={**dict(optimizer), **dict(x.get("optimizer") or {})})
+                      if "name" in x else dict(x) for x in spec["layers"]]
+    spec.pop("variants", None)
+    return Curriculum.from_dict(spec, blocks=dict(curriculum.registry.blocks))
+
+
+def _train_batched(cur, learners, seeds, run_dir, checkpoint_every, _progress, merge,
+                   heldout_seed, deadline):
+    """The same runs as ``_train_one_by_one``, layer by layer: one study per layer
+    (``run_dir/<layer>``), every learner a variant and every run on its own store."""
+    from oll.study import run_study
+
+    variants = {lname: with_optimizer(cur, opt) for lname, opt in learners.items()}
+    defaults = np.array(cur.registry.defaults, np.float64)
+    stores = {lname: {int(s): defaults for s in seeds} for lname in learners}
+    histories = {(lname, int(s)): {} for lname in learners for s in seeds}
+    for layer in cur.order:
+        r = run_study(variants, layer, seeds, os.path.join(run_dir, layer),
+                      checkpoint_every=checkpoint_every, heldout_seed=heldout_seed,
+                      merge_evaluations=merge, deadline=deadline, stores=stores)
+        if r.stopped:
+            return None
+        stores = {lname: {int(s): r.stores[f"{lname}/s{s}"] for s in seeds}
+                  for lname in learners}
+        for (lname, s), h in histories.items():
+            h[layer] = r.history[f"{lname}/s{s}"]
+    return {(lname, s): (stores[lname][s], histories[(lname, s)]) for lname, s in histories}
 
 
 def learner_table(results: Mapping) -> str:
@@ -190,7 +251,7 @@ def plot_learners(curves: Mapping, path: str, structures: Sequence[str],
 
 
 STUDY_KEYS = {"structures", "learners", "seeds", "evaluations_per_parameter", "population",
-              "scenarios", "heldout_seed"}
+              "scenarios", "heldout_seed", "batched"}
 
 
 def load_spec(config_dir: str, name: str) -> dict:
@@ -241,5 +302,9 @@ def load_spec(config_dir: str, name: str) -> dict:
     if not all(isinstance(s, int) and not isinstance(s, bool) for s in seeds) \
             or len(set(seeds)) != len(seeds):
         raise StudyError(f"{path}: seeds must be distinct integers, got {seeds!r}")
+    batched = spec.get("batched", False)
+    if not isinstance(batched, bool):
+        raise StudyError(f"{path}: batched must be true or false, got {batched!r}")
     return {"structures": structures, "learners": learners, "seeds": list(seeds),
-            "heldout_seed": int(spec.get("heldout_seed", 1)), "path": path}
+            "heldout_seed": int(spec.get("heldout_seed", 1)), "batched": batched,
+            "path": path}

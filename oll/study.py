@@ -61,17 +61,28 @@ class StudyResult:
     history: dict  # "variant/s<seed>" -> per-generation rows
     run_dir: str
     stopped: str | None = None  # why a deadline ended the call early (oll.deadline)
+    stores: dict = dataclasses.field(default_factory=dict)  # run label -> full vector
 
 
 @dataclasses.dataclass
 class _Arm:
-    """One variant: its optimiser (shared by its seeds) and the evaluation it joins."""
+    """One variant: its seeds' optimisers and the evaluation it joins. The seeds share one
+    optimiser when they share a store (``opts`` then repeats one object)."""
 
     variant: str
     curriculum: Curriculum
-    opt: LayerOptimizer
+    opts: tuple  # one LayerOptimizer per seed
     seeds: list
     group: int  # which shared evaluation it joins
+
+    @property
+    def opt(self) -> LayerOptimizer:
+        """The first seed's optimiser: population, mask and dimension are every seed's."""
+        return self.opts[0]
+
+    @property
+    def shared(self) -> bool:
+        return all(o is self.opts[0] for o in self.opts)
 
 
 def run_study(curricula: Mapping[str, Curriculum], layer: str, seeds: Sequence[int],
@@ -81,12 +92,16 @@ def run_study(curricula: Mapping[str, Curriculum], layer: str, seeds: Sequence[i
               progress_fn: Callable[[int, dict], None] | None = None,
               stop_after_generations: int | None = None,
               files: dict | None = None, merge_evaluations: bool = True,
-              deadline: Deadline | None = None) -> StudyResult:
+              deadline: Deadline | None = None,
+              stores: Mapping[str, Mapping[int, np.ndarray]] | None = None) -> StudyResult:
     """Train ``layer`` of every curriculum in ``curricula`` ({variant: Curriculum}) once per
     seed, all runs in one program (see the module docstring).
 
     ``init_theta`` is the store every run starts from (defaults if None); each variant
     applies its own seeds (``seeds:`` of the layer) on top, as a training run would.
+    ``stores`` ({variant: {seed: full vector}}) instead gives every run a store of its own,
+    e.g. what that run learned in its earlier layers (``oll.learner_study``'s batched
+    layered runs); a finished study returns each run's new store in ``StudyResult.stores``.
     ``generations`` overrides the layers' budget (which must then agree across variants).
     After every epoch ``progress_fn(generation, {run: last row})`` is called (brax style).
     A finished study evaluates each run's stored mean once more on scenarios drawn from
@@ -127,8 +142,16 @@ def run_study(curricula: Mapping[str, Curriculum], layer: str, seeds: Sequence[i
     generations = int(generations)
     if generations < 1:
         raise StudyError(f"generations must be >= 1, got {generations}")
+    if stores is not None:
+        if init_theta is not None:
+            raise StudyError("give init_theta (one store) or stores (one per run), not both")
+        stores = _check_stores(stores, curricula, seeds, reg)
+        if any(cur.layers[layer].seam == "auto" for cur in curricula.values()):
+            raise StudyError("seam: auto chooses on one store; it cannot run with per-run "
+                             "stores")
     theta = np.array(reg.defaults if init_theta is None else reg.check(init_theta), np.float64)
-    identity = _identity(curricula, layer, seeds, generations, optimizer, theta, heldout_seed)
+    identity = _identity(curricula, layer, seeds, generations, optimizer, theta, heldout_seed,
+                         stores)
     with RunFolder(run_dir) as folder:
         folder.check_identity(identity)
         ckpt = Checkpointer(os.path.join(run_dir, "checkpoints"), identity)
@@ -136,7 +159,7 @@ def run_study(curricula: Mapping[str, Curriculum], layer: str, seeds: Sequence[i
             curricula = _chosen_seams(curricula, layer, theta, run_dir, optimizer,
                                       checkpoint_every)
             study = _Study(curricula, layer, seeds, theta, optimizer, generations,
-                           merge_evaluations)
+                           merge_evaluations, stores)
             return study.run(run_dir, folder, ckpt, identity, checkpoint_every, heldout_seed,
                              progress_fn, stop_after_generations, files or {}, deadline)
         finally:
@@ -171,7 +194,25 @@ def run_ancestors_then_study(curricula: Mapping[str, Curriculum], layer: str,
                      deadline=deadline, **study_kw)
 
 
-def _identity(curricula, layer, seeds, generations, optimizer, theta, heldout_seed):
+def _check_stores(stores, curricula, seeds, reg) -> dict:
+    """``stores`` as {variant: {seed: float64 vector}}, one per run, each checked against
+    the registry; a missing or extra variant or seed is a ``StudyError``."""
+    if set(stores) != set(curricula):
+        raise StudyError(f"stores: variants {sorted(stores)} differ from the study's "
+                         f"{sorted(curricula)}")
+    out = {}
+    for v in curricula:
+        per = {int(k): x for k, x in dict(stores[v]).items()}
+        if set(per) != set(seeds):
+            raise StudyError(f"stores[{v!r}]: seeds {sorted(per)} differ from {list(seeds)}")
+        out[v] = {s: np.array(reg.check(per[s]), np.float64) for s in seeds}
+    return out
+
+
+def _identity(curricula, layer, seeds, generations, optimizer, theta, heldout_seed,
+              stores=None):
+    init = _digest(np.asarray(theta, np.float64).tobytes()) if stores is None else {
+        v: {str(s): _digest(x.tobytes()) for s, x in per.items()} for v, per in stores.items()}
     return {
         "study": layer, "seeds": list(seeds), "generations": generations,
         "variants": {v: cur.fingerprint() for v, cur in curricula.items()},
@@ -180,7 +221,7 @@ def _identity(curricula, layer, seeds, generations, optimizer, theta, heldout_se
                   for v, cur in curricula.items()},
         "defaults": task_registry.result_defaults(),
         "optimizer": {k: v for k, v in sorted((optimizer or {}).items()) if k != "devices"},
-        "init": _digest(np.asarray(theta, np.float64).tobytes()),
+        "init": init,
         "heldout_seed": int(heldout_seed),
     }
 
@@ -209,7 +250,8 @@ def run_label(variant: str, seed: int) -> str:
 class _Study:
     """The arms of a study, their shared evaluations and the jitted all-runs generation."""
 
-    def __init__(self, curricula, layer, seeds, theta, optimizer, generations, merge=True):
+    def __init__(self, curricula, layer, seeds, theta, optimizer, generations, merge=True,
+                 stores=None):
         self.layer, self.seeds, self.generations = layer, list(seeds), generations
         self.merge = bool(merge)
         self.arms, self.evaluators, shared = [], [], {}
@@ -224,8 +266,13 @@ class _Study:
                 shared[same] = len(self.evaluators)
                 self.evaluators.append(task.evaluate)
             g = shared[same]
-            opt, _ = layer_search(cur, layer, theta, 0, optimizer, self.evaluators[g])
-            self.arms.append(_Arm(v, cur, opt, self.seeds, g))
+            if stores is None:
+                opt, _ = layer_search(cur, layer, theta, 0, optimizer, self.evaluators[g])
+                opts = (opt,) * len(self.seeds)
+            else:
+                opts = tuple(layer_search(cur, layer, stores[v][s], 0, optimizer,
+                                          self.evaluators[g])[0] for s in self.seeds)
+            self.arms.append(_Arm(v, cur, opts, self.seeds, g))
         self.compile_time = None
         self._step = None
 
@@ -237,7 +284,8 @@ class _Study:
         they drifted from runs alone in the last bits by the second generation (measured)."""
         states = []
         for arm in self.arms:
-            one = [arm.opt.init(_key(arm.curriculum, self.layer, s)) for s in self.seeds]
+            one = [o.init(_key(arm.curriculum, self.layer, s))
+                   for o, s in zip(arm.opts, self.seeds)]
             states.append(tuple(one))
         return tuple(states)
 
@@ -245,10 +293,12 @@ class _Study:
         # ask and tell run by run, not vmapped: vmapped, XLA rounds CMA-ES's matrix algebra
         # differently from a run of its own (measured), and the runs would no longer match
         # training them alone. The rollouts, where the time goes, are batched.
-        props = [tuple(arm.opt.propose(s) for s in st) for arm, st in zip(self.arms, states)]
+        props = [tuple(o.propose(s) for o, s in zip(arm.opts, st))
+                 for arm, st in zip(self.arms, states)]
         outs = [None] * len(self.arms)
         if not self.merge:  # each run's population on its own, as a run alone evaluates it
-            outs = [tuple(arm.opt.evaluate_population(pr.theta, pr.k_eval) for pr in prop)
+            outs = [tuple(o.evaluate_population(pr.theta, pr.k_eval)
+                          for o, pr in zip(arm.opts, prop))
                     for arm, prop in zip(self.arms, props)]
         for g, evaluate in enumerate(self.evaluators if self.merge else ()):
             members = [i for i, arm in enumerate(self.arms) if arm.group == g]
@@ -268,7 +318,8 @@ class _Study:
         new, metrics = [], []
         for arm, st, prop, evaluated in zip(self.arms, states, props, outs):
             fit, met = [e[0] for e in evaluated], [e[1] for e in evaluated]
-            out = [arm.opt.update(s, pr, f, mt) for s, pr, f, mt in zip(st, prop, fit, met)]
+            out = [o.update(s, pr, f, mt)
+                   for o, s, pr, f, mt in zip(arm.opts, st, prop, fit, met)]
             new.append(tuple(o[0] for o in out))
             metrics.append(tuple(o[1] for o in out))
         return tuple(new), tuple(metrics)
@@ -293,8 +344,9 @@ class _Study:
         out, out_met = [None] * len(self.arms), [None] * len(self.arms)
         for g, evaluate in enumerate(self.evaluators):
             members = [i for i, arm in enumerate(self.arms) if arm.group == g]
-            theta = np.concatenate([np.stack([_full(self.arms[i].opt.problem, v)
-                                              for v in values_by_arm[i]]) for i in members])
+            theta = np.concatenate([np.stack([_full(o.problem, v) for o, v in
+                                              zip(self.arms[i].opts, values_by_arm[i])])
+                                    for i in members])
             fit, met = jax.jit(jax.vmap(evaluate, in_axes=(0, None)))(
                 jnp.asarray(theta, jnp.float32), key)
             fit = np.asarray(fit, np.float64).reshape(len(members), -1)
@@ -339,7 +391,7 @@ class _Study:
                 deadline.epoch_done(wall)
             for a, arm in enumerate(self.arms):
                 for r, seed in enumerate(self.seeds):
-                    check_search_finite(labels[a][r], states[a][r], arm.opt)
+                    check_search_finite(labels[a][r], states[a][r], arm.opts[r])
                     rows = _rows(metrics[a][r], n, wall, arm.opt.population)
                     history[labels[a][r]].extend(rows)
             _append_metrics(run_dir, history, n)
@@ -354,10 +406,14 @@ class _Study:
         results = self._finish(run_dir, states, history, heldout_seed) \
             if done else {"runs": {}, "variants": {}}
         stopped = deadline.reason if deadline is not None and not done else None
-        return StudyResult(results["runs"], results["variants"], history, run_dir, stopped)
+        return StudyResult(results["runs"], results["variants"], history, run_dir, stopped,
+                           results.get("stores", {}))
 
     def _digests(self):
-        return {a.variant: search_digest(a.opt) for a in self.arms}
+        """Each variant's search digest (frozen base, mask, config); a list, one per seed,
+        where the seeds have stores of their own."""
+        return {a.variant: search_digest(a.opt) if a.shared
+                else [search_digest(o) for o in a.opts] for a in self.arms}
 
     def _finish(self, run_dir, states, history, heldout_seed):
         reg = self.arms[0].curriculum.registry
@@ -365,10 +421,10 @@ class _Study:
         for arm, st in zip(self.arms, states):
             H = arm.opt.problem.open_idx
             per = [jax.device_get(x) for x in st]
-            means.append([in_bounds(reg, H, arm.opt.mean_values(s)) for s in per])
+            means.append([in_bounds(reg, H, o.mean_values(s)) for o, s in zip(arm.opts, per)])
             bests.append([in_bounds(reg, H, s.best_values) for s in per])
         held, held_metrics = self.heldout(means, heldout_seed)
-        runs, variants = {}, {}
+        runs, variants, stores = {}, {}, {}
         for a, arm in enumerate(self.arms):
             for r, seed in enumerate(self.seeds):
                 lab = run_label(arm.variant, seed)
@@ -379,8 +435,9 @@ class _Study:
                     "best_so_far": rows[-1]["best_so_far"], "final_mean": rows[-1]["mean"],
                     "heldout_mean": float(held[a][r]),
                     "heldout_metrics": held_metrics[a][r],
-                    "search_digest": search_digest(arm.opt)}
-                full = _full(arm.opt.problem, means[a][r])
+                    "search_digest": search_digest(arm.opts[r])}
+                full = _full(arm.opts[r].problem, means[a][r])
+                stores[lab] = full
                 reg.write_param_file(
                     os.path.join(run_dir, "params", f"{arm.variant}.s{seed}.txt"), full,
                     [reg.names[i] for i in arm.opt.problem.open_idx],
@@ -399,7 +456,7 @@ class _Study:
 
         plot_study(history, os.path.join(run_dir, "curves", "study.png"),
                    f"{self.layer}: mean +- s.e. over {len(self.seeds)} seeds")
-        return results
+        return dict(results, stores=stores)
 
 
 def load_study(run_dir: str) -> tuple[dict, dict]:

@@ -83,3 +83,92 @@ def test_the_shipped_studies_load_with_equal_budgets(name, total):
     assert set(spec["learners"]) == {"simple_ga", "nelder_mead", "policy_gradient", "cma_es"}
     assert evaluations(spec["structures"]["layered"]) == \
         evaluations(spec["structures"]["at_once"]) == total
+
+
+def _runs(results):
+    """The per-run results (held-out fitness, best so far, evaluations) as JSON values."""
+    return json.loads(json.dumps(results["runs"]))
+
+
+@pytest.mark.parametrize("merge", [False, True])
+def test_batched_study_runs_the_same_searches_as_one_by_one(tmp_path, merge):
+    """Every layer's learners and seeds in one program, each run on its own store, ends
+    where the one-by-one runs end: the analytic domain is bit-identical merged or not."""
+    s = cherubini_budgets({"layered": curriculum("synthetic", population=4),
+                           "at_once": curriculum("synthetic_at_once", population=4)},
+                          per_parameter=1)
+    learners = {"cma_es": {"strategy": "CMA_ES"}, "nelder_mead": {"strategy": "NelderMead"}}
+    one = run_learner_study(s, learners, [0, 1], str(tmp_path / "one"))
+    batched = run_learner_study(s, learners, [0, 1], str(tmp_path / "batched"), batched=True,
+                                merge_evaluations=merge)
+    assert _runs(batched) == _runs(one)
+    assert batched["table"] == one["table"]
+    # one study folder per structure and layer, with every learner and seed in it
+    layers = sorted(p.name for p in (tmp_path / "batched" / "layered").iterdir())
+    assert layers == ["Joint", "Sub_A", "Sub_B"]
+    study = json.loads((tmp_path / "batched" / "layered" / "Joint" / "results.json").read_text())
+    assert set(study["runs"]) == {f"{a}/s{b}" for a in learners for b in (0, 1)}
+
+
+def test_batched_study_stops_at_its_deadline_and_resumes(tmp_path):
+    from oll.deadline import Deadline
+
+    s = cherubini_budgets({"layered": curriculum("synthetic", population=4),
+                           "at_once": curriculum("synthetic_at_once", population=4)},
+                          per_parameter=1)
+    learners = {"cma_es": {"strategy": "CMA_ES"}}
+
+    class Expired(Deadline):  # allows the first epoch of each call, then expires
+        def __init__(self):
+            super().__init__(None)
+            self.calls = 0
+
+        def expired(self):
+            self.calls += 1
+            self.reason = "time limit" if self.calls > 1 else None
+            return self.calls > 1
+
+    full = run_learner_study(s, learners, [0], str(tmp_path / "full"), batched=True)
+    stops = 0
+    while (res := run_learner_study(s, learners, [0], str(tmp_path / "cut"), batched=True,
+                                    checkpoint_every=4, deadline=Expired())) is None:
+        stops += 1
+        assert stops < 200
+    assert stops > 3
+    assert _runs(res) == _runs(full)
+
+
+def test_stores_per_run_are_checked(tmp_path):
+    from oll.study import run_study
+
+    cur = curriculum("synthetic", population=4)
+    theta = cur.registry.defaults
+    with pytest.raises(StudyError, match=r"stores\['a'\]: seeds \[0\] differ from \[0, 1\]"):
+        run_study({"a": cur}, "Sub_A", [0, 1], str(tmp_path / "x"), stores={"a": {0: theta}})
+    with pytest.raises(StudyError, match="init_theta .* or stores"):
+        run_study({"a": cur}, "Sub_A", [0], str(tmp_path / "y"), init_theta=theta,
+                  stores={"a": {0: theta}})
+    with pytest.raises(StudyError, match="variants"):
+        run_study({"a": cur}, "Sub_A", [0], str(tmp_path / "z"), stores={"b": {0: theta}})
+
+
+def test_cli_runs_batched_stops_at_its_time_limit_and_resumes(tmp_path, capsys):
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("learner_study_cli",
+                                                  os.path.join(ROOT, "scripts", "learner_study.py"))
+    cli = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(cli)
+    args = ["cherubini_synthetic", "--seeds", "0", "--batched", "--run-dir",
+            str(tmp_path / "runs"), "--out", str(tmp_path / "out"), "--checkpoint-every", "5"]
+    assert cli.main(args + ["--time-limit-s", "1e-6"]) is None  # one epoch, then the limit
+    assert "stopped (time limit)" in capsys.readouterr().out
+    assert not (tmp_path / "out").exists()
+    res = cli.main(args)
+    assert set(res["table"]) == {"simple_ga", "nelder_mead", "policy_gradient", "cma_es"}
+    assert (tmp_path / "out" / "study.md").read_text().startswith("| learner |")
+    assert sorted(p.name for p in (tmp_path / "runs" / "layered").iterdir()) == \
+        ["Joint", "Sub_A", "Sub_B"]
+    with pytest.raises(SystemExit):
+        cli.main(args + ["--checkpoint-every", "0"])
+    assert "--checkpoint-every must be >= 1" in capsys.readouterr().err

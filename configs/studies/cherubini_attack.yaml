@@ -12,3 +12,4 @@ evaluations_per_parameter: 10
 population: 16
 scenarios: null
 heldout_seed: 1
+batched: true                   # every layer's learners and seeds in one program (GPU)
