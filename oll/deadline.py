@@ -66,6 +66,17 @@ class Deadline:
             self.reason = "time limit"
         return self.reason is not None
 
+    def holds(self, seconds: float) -> bool:
+        """Whether the time left holds ``seconds`` of work the epochs do not show (a compile,
+        an evaluation) plus the longest epoch so far; if not, ``reason`` becomes "time
+        limit" and the trainers stop as at an expired limit."""
+        if self.reason is not None:
+            return False
+        if self._end is not None and \
+                self._clock() + float(seconds) + (self._longest or 0.0) > self._end:
+            self.reason = "time limit"
+        return self.reason is None
+
     def left(self) -> float | None:
         """Seconds left before the limit (None: no limit)."""
         return None if self._end is None else self._end - self._clock()

@@ -78,12 +78,15 @@ def cherubini_budgets(structures: Mapping[str, Curriculum],
     return out
 
 
-def final_fitness(curriculum: Curriculum, layer: str, theta: np.ndarray, seed: int) -> float:
-    """The final task's fitness of ``theta`` on the scenarios drawn from ``seed``."""
+def final_fitness(curriculum: Curriculum, layer: str, thetas: Sequence[np.ndarray],
+                  seed: int) -> list[float]:
+    """The final task's fitness of each of ``thetas`` on the scenarios drawn from ``seed``,
+    in one batched evaluation (one compile), as ``oll.study`` scores its runs held out."""
     lay = curriculum.layers[layer]
     task = task_registry.make(lay.task, curriculum, lay, **lay.task_options)
-    fit, _ = jax.jit(task.evaluate)(np.asarray(theta, np.float32), jax.random.PRNGKey(seed))
-    return float(fit)
+    fit, _ = jax.jit(jax.vmap(task.evaluate, in_axes=(0, None)))(
+        np.asarray(np.stack(thetas), np.float32), jax.random.PRNGKey(seed))
+    return [float(f) for f in np.asarray(fit, np.float64)]
 
 
 def run_learner_study(structures: Mapping[str, Curriculum], learners: Mapping[str, Mapping],
@@ -112,7 +115,10 @@ def run_learner_study(structures: Mapping[str, Curriculum], learners: Mapping[st
                     progress, merge_evaluations, heldout_seed, deadline)
         if out is None:  # stopped by the deadline
             return None
-        for (lname, seed), (store, histories) in out.items():
+        heldout = dict(zip(out, final_fitness(cur, finals[sname], [v[0] for v in out.values()],
+                                              heldout_seed))) if not batched else {
+            k: v[2] for k, v in out.items()}
+        for (lname, seed), (store, histories, *_) in out.items():
             label = f"{sname}/{lname}/s{seed}"
             evals, best, offset = [], [], 0
             for layer in cur.order:
@@ -123,7 +129,7 @@ def run_learner_study(structures: Mapping[str, Curriculum], learners: Mapping[st
             curves[label] = {"evaluations": evals, "best_so_far": best}
             runs[label] = {"structure": sname, "learner": lname, "seed": int(seed),
                            "evaluations": offset,
-                           "heldout": final_fitness(cur, finals[sname], store, heldout_seed),
+                           "heldout": heldout[(lname, seed)],
                            "final_best_so_far": histories[finals[sname]][-1]["best_so_far"]}
     names = list(structures)
     layered = layered or names[0]
@@ -181,27 +187,45 @@ def with_optimizer(curriculum: Curriculum, optimizer: Mapping) -> Curriculum:
     return Curriculum.from_dict(spec, blocks=dict(curriculum.registry.blocks))
 
 
-def _train_batched(cur, learners, seeds, run_dir, checkpoint_every, _progress, merge,
+def _train_batched(cur, learners, seeds, run_dir, checkpoint_every, progress, merge,
                    heldout_seed, deadline):
     """The same runs as ``_train_one_by_one``, layer by layer: one study per layer
-    (``run_dir/<layer>``), every learner a variant and every run on its own store."""
+    (``run_dir/<layer>``), every learner a variant and every run on its own store. Each run's
+    held-out fitness is the final layer's study's (``heldout_mean``: the same batched
+    evaluation of the final stores as ``final_fitness``, so no further compile):
+    {(learner, seed): (final store, {layer: rows}, held-out fitness)}.
+
+    With a ``deadline``, a layer study starts only if the time left holds the longest
+    overhead (build, compile, held-out evaluation) of the layer studies this call has run,
+    plus its longest epoch: a compile is not foreseen by the epochs alone. The first
+    layer study of a call always starts (a finished one costs little)."""
     from oll.study import run_study
 
     variants = {lname: with_optimizer(cur, opt) for lname, opt in learners.items()}
     defaults = np.array(cur.registry.defaults, np.float64)
     stores = {lname: {int(s): defaults for s in seeds} for lname in learners}
     histories = {(lname, int(s)): {} for lname in learners for s in seeds}
+    overhead = 0.0
     for layer in cur.order:
+        if overhead and deadline is not None and not deadline.holds(overhead):
+            return None
+        report = (lambda g, rows, layer=layer: print(
+            f"{layer} generation {g}: best so far "
+            + ", ".join(f"{k} {v['best_so_far']:.4g}" for k, v in rows.items()),
+            flush=True)) if progress else None
         r = run_study(variants, layer, seeds, os.path.join(run_dir, layer),
                       checkpoint_every=checkpoint_every, heldout_seed=heldout_seed,
-                      merge_evaluations=merge, deadline=deadline, stores=stores)
+                      merge_evaluations=merge, deadline=deadline, stores=stores,
+                      progress_fn=report)
         if r.stopped:
             return None
+        overhead = max(overhead, r.overhead_s)
         stores = {lname: {int(s): r.stores[f"{lname}/s{s}"] for s in seeds}
                   for lname in learners}
         for (lname, s), h in histories.items():
             h[layer] = r.history[f"{lname}/s{s}"]
-    return {(lname, s): (stores[lname][s], histories[(lname, s)]) for lname, s in histories}
+    return {(lname, s): (stores[lname][s], histories[(lname, s)],
+                         r.runs[f"{lname}/s{s}"]["heldout_mean"]) for lname, s in histories}
 
 
 def learner_table(results: Mapping) -> str:

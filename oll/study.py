@@ -22,7 +22,8 @@ The study folder is resumable like a training run (one orbax checkpoint of all r
 ``results.json`` (per run: best, stored mean's held-out fitness and task metrics, summary;
 per variant: mean and standard error over seeds), ``study.md`` (that table),
 ``metrics.jsonl`` (one row per run and generation, with ``variant`` and ``seed``),
-``params/<variant>.s<seed>.txt``
+``params/<variant>.s<seed>.txt``, ``stores.npz`` (every run's final vector: a finished study
+asked again returns its results and stores without evaluating again)
 and ``curves/study.png`` (mean +- standard error over seeds per generation, as the
 article's Figure 4).
 """
@@ -62,6 +63,7 @@ class StudyResult:
     run_dir: str
     stopped: str | None = None  # why a deadline ended the call early (oll.deadline)
     stores: dict = dataclasses.field(default_factory=dict)  # run label -> full vector
+    overhead_s: float = 0.0  # this call's seconds outside generations (build, compile, finish)
 
 
 @dataclasses.dataclass
@@ -152,6 +154,7 @@ def run_study(curricula: Mapping[str, Curriculum], layer: str, seeds: Sequence[i
     theta = np.array(reg.defaults if init_theta is None else reg.check(init_theta), np.float64)
     identity = _identity(curricula, layer, seeds, generations, optimizer, theta, heldout_seed,
                          stores)
+    t0 = time.perf_counter()
     with RunFolder(run_dir) as folder:
         folder.check_identity(identity)
         ckpt = Checkpointer(os.path.join(run_dir, "checkpoints"), identity)
@@ -160,10 +163,12 @@ def run_study(curricula: Mapping[str, Curriculum], layer: str, seeds: Sequence[i
                                       checkpoint_every)
             study = _Study(curricula, layer, seeds, theta, optimizer, generations,
                            merge_evaluations, stores)
-            return study.run(run_dir, folder, ckpt, identity, checkpoint_every, heldout_seed,
-                             progress_fn, stop_after_generations, files or {}, deadline)
+            result = study.run(run_dir, folder, ckpt, identity, checkpoint_every, heldout_seed,
+                               progress_fn, stop_after_generations, files or {}, deadline)
         finally:
             ckpt.close()
+    result.overhead_s = time.perf_counter() - t0 - study.epochs_wall
+    return result
 
 
 def run_ancestors_then_study(curricula: Mapping[str, Curriculum], layer: str,
@@ -275,6 +280,7 @@ class _Study:
             self.arms.append(_Arm(v, cur, opts, self.seeds, g))
         self.compile_time = None
         self._step = None
+        self.epochs_wall = 0.0  # seconds of generations run in this call
 
     # -- pure pieces ---------------------------------------------------------------------------
     def init(self, theta):
@@ -387,6 +393,7 @@ class _Study:
             states, metrics = self.epoch(states, n)
             metrics = jax.device_get(metrics)
             wall = time.perf_counter() - t0
+            self.epochs_wall += wall
             if deadline is not None:
                 deadline.epoch_done(wall)
             for a, arm in enumerate(self.arms):
@@ -403,8 +410,10 @@ class _Study:
             if stop_after_generations is not None and ran >= stop_after_generations:
                 break
         done = _generation(states) >= self.generations
-        results = self._finish(run_dir, states, history, heldout_seed) \
-            if done else {"runs": {}, "variants": {}}
+        results = {"runs": {}, "variants": {}}
+        if done:  # a study finished in an earlier call keeps its results (no re-evaluation)
+            results = (_finished(run_dir, history) if ran == 0 else None) or \
+                self._finish(run_dir, states, history, heldout_seed)
         stopped = deadline.reason if deadline is not None and not done else None
         return StudyResult(results["runs"], results["variants"], history, run_dir, stopped,
                            results.get("stores", {}))
@@ -449,6 +458,8 @@ class _Study:
         results = {"layer": self.layer, "seeds": self.seeds, "generations": self.generations,
                    "heldout_seed": heldout_seed, "compile_time": self.compile_time,
                    "runs": runs, "variants": variants}
+        np.savez(os.path.join(run_dir, STORES_FILE), labels=np.array(list(stores)),
+                 stores=np.stack(list(stores.values())))
         _write_json(os.path.join(run_dir, "results.json"), results)
         with open(os.path.join(run_dir, "study.md"), "w") as f:
             f.write(study_table(results))
@@ -457,6 +468,24 @@ class _Study:
         plot_study(history, os.path.join(run_dir, "curves", "study.png"),
                    f"{self.layer}: mean +- s.e. over {len(self.seeds)} seeds")
         return dict(results, stores=stores)
+
+
+STORES_FILE = "stores.npz"  # every run's final store, for the layers that build on it
+
+
+def _finished(run_dir, history) -> dict | None:
+    """The results a finished study wrote (``results.json``, the runs' stores), or None
+    when a file is missing, unreadable or holds other runs (then they are recomputed)."""
+    try:
+        with open(os.path.join(run_dir, "results.json")) as f:
+            results = json.load(f)
+        with np.load(os.path.join(run_dir, STORES_FILE)) as z:
+            stores = dict(zip(z["labels"].tolist(), np.array(z["stores"], np.float64)))
+    except (OSError, ValueError, KeyError):
+        return None
+    if set(results.get("runs", {})) != set(history) or set(stores) != set(history):
+        return None
+    return dict(results, stores=stores)
 
 
 def load_study(run_dir: str) -> tuple[dict, dict]:

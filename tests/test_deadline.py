@@ -40,6 +40,18 @@ def test_deadline_waits_for_the_epoch_estimate():
             Deadline(bad)
 
 
+def test_deadline_holds_work_the_epochs_do_not_show():
+    clock = Clock()
+    d = Deadline(100.0, clock=clock)
+    assert d.holds(99.0) and not d.holds(101.0) and d.reason == "time limit"
+    assert d.expired() and not d.holds(0.0)  # stays stopped
+    d = Deadline(100.0, clock=clock)
+    d.epoch_done(30.0)
+    clock.now = 10.0
+    assert d.holds(60.0) and not d.holds(61.0)  # 10 + 61 + 30 > 100
+    assert Deadline(None, clock=clock).holds(1e9)
+
+
 def test_sigterm_asks_for_a_stop_instead_of_killing():
     before = signal.getsignal(signal.SIGTERM)
     with Deadline(catch_sigterm=True) as d:

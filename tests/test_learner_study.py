@@ -172,3 +172,53 @@ def test_cli_runs_batched_stops_at_its_time_limit_and_resumes(tmp_path, capsys):
     with pytest.raises(SystemExit):
         cli.main(args + ["--checkpoint-every", "0"])
     assert "--checkpoint-every must be >= 1" in capsys.readouterr().err
+
+
+def test_a_finished_batched_study_is_not_evaluated_again(tmp_path, monkeypatch):
+    import oll.study
+
+    s = cherubini_budgets({"layered": curriculum("synthetic", population=4),
+                           "at_once": curriculum("synthetic_at_once", population=4)},
+                          per_parameter=1)
+    learners = {"cma_es": {"strategy": "CMA_ES"}}
+    first = run_learner_study(s, learners, [0, 1], str(tmp_path), batched=True)
+    (tmp_path / "layered" / "Sub_B" / "stores.npz").write_bytes(b"not a zip")  # recomputed
+    with monkeypatch.context() as m:
+        m.setattr(oll.study._Study, "_finish", lambda *a: pytest.fail("evaluated again"))
+        with pytest.raises(pytest.fail.Exception, match="evaluated again"):
+            run_learner_study(s, learners, [0, 1], str(tmp_path), batched=True)
+    again = run_learner_study(s, learners, [0, 1], str(tmp_path), batched=True)
+    assert _runs(again) == _runs(first)
+    with monkeypatch.context() as m:
+        m.setattr(oll.study._Study, "_finish", lambda *a: pytest.fail("evaluated again"))
+        assert _runs(run_learner_study(s, learners, [0, 1], str(tmp_path),
+                                       batched=True)) == _runs(first)
+
+
+def test_batched_study_does_not_start_a_layer_its_time_left_cannot_hold(tmp_path, monkeypatch):
+    """After a layer study whose compile and evaluation took longer than the time left, the
+    next layer study does not start (a kill mid-compile would lose it); the call stops,
+    and the next call resumes from the finished layers."""
+    import oll.study
+    from oll.deadline import Deadline
+
+    s = cherubini_budgets({"layered": curriculum("synthetic", population=4),
+                           "at_once": curriculum("synthetic_at_once", population=4)},
+                          per_parameter=1)
+    learners = {"cma_es": {"strategy": "CMA_ES"}}
+    real = oll.study.run_study
+
+    def slow(*a, **k):  # every layer study reports 1000 s of compile and evaluation
+        r = real(*a, **k)
+        r.overhead_s = 1000.0
+        return r
+
+    with monkeypatch.context() as m:
+        m.setattr(oll.study, "run_study", slow)
+        d = Deadline(500.0)
+        assert run_learner_study(s, learners, [0], str(tmp_path), batched=True,
+                                 deadline=d) is None
+        assert d.reason == "time limit"
+    assert sorted(p.name for p in (tmp_path / "layered").iterdir()) == ["Sub_A"]
+    assert (tmp_path / "layered" / "Sub_A" / "stores.npz").exists()
+    assert run_learner_study(s, learners, [0], str(tmp_path), batched=True)["runs"]

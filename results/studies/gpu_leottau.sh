@@ -25,13 +25,13 @@ if [ ! -f "$root.init" ]; then
 fi
 if [ "$(cat "$root.rc" 2>/dev/null)" != 0 ]; then
   left=$(( deadline - $(date +%s) - 20 ))
-  timer=""; [ -x /usr/bin/time ] && timer="/usr/bin/time -f %e_s_wall -a -o $root.time"
-  timeout -s TERM -k 30 "$left" $timer python3 scripts/study.py --config-name leottau \
+  t0=$(date +%s)  # (not /usr/bin/time: it dies at SIGTERM and orphans the trainer)
+  timeout -s TERM -k 30 "$left" python3 scripts/study.py --config-name leottau \
     generations="${GENERATIONS:-60}" budget.population="${POPULATION:-32}" \
     budget.scenarios="${SCENARIOS:-2}" tradeoff.threshold="${THRESHOLD:-27.0}" \
     checkpoint_every=5 run_dir="$root" time_limit_s=$(( left - 20 )) $(cat "$root.init") \
     ${EXTRA:-} >>"$root.log" 2>&1
-  echo $? >"$root.rc"  # 0 only once the study is complete (time_limit_s stops with 0)
+  rc=$?; echo "$(( $(date +%s) - t0 ))_s_wall" >>"$root.time"; echo $rc >"$root.rc"  # 0 only once the study is complete (time_limit_s stops with 0)
   [ "$(cat "$root.rc")" = 0 ] && [ ! -s "$root/study.md" ] && echo stopped >"$root.rc"
   echo "== rc=$(cat "$root.rc")"; tail -25 "$root.log"
 fi

@@ -29,11 +29,11 @@ export PYTHONUNBUFFERED=1
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader | tee "$OUT/card.txt"
 if [ "$(cat "$root.rc" 2>/dev/null)" != 0 ]; then
   left=$(( deadline - $(date +%s) - 15 ))
-  timer=""; [ -x /usr/bin/time ] && timer="/usr/bin/time -f %e_s_wall -a -o $root.time"
-  timeout -s TERM -k 30 "$left" $timer python3 scripts/train.py curriculum=oll2014 \
+  t0=$(date +%s)  # (not /usr/bin/time: it dies at SIGTERM and orphans the trainer)
+  timeout -s TERM -k 30 "$left" python3 scripts/train.py curriculum=oll2014 \
     "layers=[$layers]" checkpoint_every=${EVERY:-10} progress=false \
     tensorboard=false run_dir="$root" time_limit_s=$(( left - 20 )) ${EXTRA:-} >>"$root.log" 2>&1
-  echo $? >"$root.rc"  # 0 only once every layer is learned (time_limit_s stops with 0)
+  rc=$?; echo "$(( $(date +%s) - t0 ))_s_wall" >>"$root.time"; echo $rc >"$root.rc"  # 0 only once every layer is learned (time_limit_s stops with 0)
   [ "$(cat "$root.rc")" = 0 ] && [ ! -s "$root/params/all.txt" ] && echo stopped >"$root.rc"
   echo "== rc=$(cat "$root.rc")"; tail -3 "$root.log"
 fi
