@@ -22,8 +22,8 @@ The study folder is resumable like a training run (one orbax checkpoint of all r
 ``results.json`` (per run: best, stored mean's held-out fitness and task metrics, summary;
 per variant: mean and standard error over seeds), ``study.md`` (that table),
 ``metrics.jsonl`` (one row per run and generation, with ``variant`` and ``seed``),
-``params/<variant>.s<seed>.txt``, ``stores.npz`` (every run's final vector: a finished study
-asked again returns its results and stores without evaluating again)
+``params/<variant>.s<seed>.txt`` (with the run's store: its final vector; a finished study
+asked again returns its results and stores from these files without evaluating again)
 and ``curves/study.png`` (mean +- standard error over seeds per generation, as the
 article's Figure 4).
 """
@@ -412,7 +412,7 @@ class _Study:
         done = _generation(states) >= self.generations
         results = {"runs": {}, "variants": {}}
         if done:  # a study finished in an earlier call keeps its results (no re-evaluation)
-            results = (_finished(run_dir, history) if ran == 0 else None) or \
+            results = (self._finished(run_dir, history) if ran == 0 else None) or \
                 self._finish(run_dir, states, history, heldout_seed)
         stopped = deadline.reason if deadline is not None and not done else None
         return StudyResult(results["runs"], results["variants"], history, run_dir, stopped,
@@ -423,6 +423,26 @@ class _Study:
         where the seeds have stores of their own."""
         return {a.variant: search_digest(a.opt) if a.shared
                 else [search_digest(o) for o in a.opts] for a in self.arms}
+
+    def _finished(self, run_dir, history) -> dict | None:
+        """The results a finished study wrote, with every run's store read back from its
+        parameter file over the run's own start store (the file holds the open values, as
+        exact reprs); None when a file is missing, unreadable or holds other runs (they are
+        then recomputed)."""
+        from oll.params import ParamError
+
+        reg = self.arms[0].curriculum.registry
+        try:
+            with open(os.path.join(run_dir, "results.json")) as f:
+                results = json.load(f)
+            if set(results.get("runs", {})) != set(history):
+                return None
+            stores = {run_label(a.variant, s): reg.read_param_files(
+                os.path.join(run_dir, "params", f"{a.variant}.s{s}.txt"), theta=o.problem.base)
+                for a in self.arms for o, s in zip(a.opts, self.seeds)}
+        except (OSError, ValueError, ParamError):
+            return None
+        return dict(results, stores=stores)
 
     def _finish(self, run_dir, states, history, heldout_seed):
         reg = self.arms[0].curriculum.registry
@@ -458,8 +478,6 @@ class _Study:
         results = {"layer": self.layer, "seeds": self.seeds, "generations": self.generations,
                    "heldout_seed": heldout_seed, "compile_time": self.compile_time,
                    "runs": runs, "variants": variants}
-        np.savez(os.path.join(run_dir, STORES_FILE), labels=np.array(list(stores)),
-                 stores=np.stack(list(stores.values())))
         _write_json(os.path.join(run_dir, "results.json"), results)
         with open(os.path.join(run_dir, "study.md"), "w") as f:
             f.write(study_table(results))
@@ -468,24 +486,6 @@ class _Study:
         plot_study(history, os.path.join(run_dir, "curves", "study.png"),
                    f"{self.layer}: mean +- s.e. over {len(self.seeds)} seeds")
         return dict(results, stores=stores)
-
-
-STORES_FILE = "stores.npz"  # every run's final store, for the layers that build on it
-
-
-def _finished(run_dir, history) -> dict | None:
-    """The results a finished study wrote (``results.json``, the runs' stores), or None
-    when a file is missing, unreadable or holds other runs (then they are recomputed)."""
-    try:
-        with open(os.path.join(run_dir, "results.json")) as f:
-            results = json.load(f)
-        with np.load(os.path.join(run_dir, STORES_FILE)) as z:
-            stores = dict(zip(z["labels"].tolist(), np.array(z["stores"], np.float64)))
-    except (OSError, ValueError, KeyError):
-        return None
-    if set(results.get("runs", {})) != set(history) or set(stores) != set(history):
-        return None
-    return dict(results, stores=stores)
 
 
 def load_study(run_dir: str) -> tuple[dict, dict]:

@@ -182,7 +182,7 @@ def test_a_finished_batched_study_is_not_evaluated_again(tmp_path, monkeypatch):
                           per_parameter=1)
     learners = {"cma_es": {"strategy": "CMA_ES"}}
     first = run_learner_study(s, learners, [0, 1], str(tmp_path), batched=True)
-    (tmp_path / "layered" / "Sub_B" / "stores.npz").write_bytes(b"not a zip")  # recomputed
+    (tmp_path / "layered" / "Sub_B" / "params" / "cma_es.s1.txt").write_text("x\t1 2\n")
     with monkeypatch.context() as m:
         m.setattr(oll.study._Study, "_finish", lambda *a: pytest.fail("evaluated again"))
         with pytest.raises(pytest.fail.Exception, match="evaluated again"):
@@ -220,5 +220,5 @@ def test_batched_study_does_not_start_a_layer_its_time_left_cannot_hold(tmp_path
                                  deadline=d) is None
         assert d.reason == "time limit"
     assert sorted(p.name for p in (tmp_path / "layered").iterdir()) == ["Sub_A"]
-    assert (tmp_path / "layered" / "Sub_A" / "stores.npz").exists()
+    assert (tmp_path / "layered" / "Sub_A" / "params" / "cma_es.s0.txt").exists()
     assert run_learner_study(s, learners, [0], str(tmp_path), batched=True)["runs"]
