@@ -21,6 +21,9 @@
 # 2. With the time left, the ball walk layers (issue 16's PositionToDribble, then
 #    ApproachToKick) in runs/walk_ball, set up once from the committed run (generation 30):
 #    cp -r results/walk_runs/ball_h200_2026-12-24/walk_ball runs/walk_ball
+# Beside these (its own command, see its README): the Cherubini learner study, resumed from
+# results/studies/cherubini_attack_h200_2026-12-25 (Attack_Kick and the all-at-once
+# layer left, about 1,100 s of device time).
 # Each step stops at its time limit after a checkpoint and resumes in the next call: on a
 # warm machine the run folders stay there (carry only .whl); on a fresh one carry them
 # back (without their jaxcache when the carry is tight: 64 MiB with the ~38 MB of wheels).
