@@ -19,8 +19,8 @@ starts from what that run learned before it), in study folders
 and one batch of every run's candidates, which is how a GPU should run it. The runs are
 the same searches (their keys, ask/tell code and stores); ``merge_evaluations=False``
 makes them bit-identical to the one-by-one runs on CPU, merged they agree up to float32
-rounding of the batched physics. The study writes ``results.json`` (per run, per structure x learner mean and
-s.e., layered-vs-at-once gains), ``study.md`` and ``curves/learners.png`` (best fitness so far
+rounding of the batched physics. The study writes ``results.json`` (per run, per
+structure x learner mean and s.e., layered-vs-at-once gains), ``study.md`` and ``curves/learners.png`` (best fitness so far
 against cumulative evaluations, mean over seeds: Cherubini's Figure 2).
 """
 from __future__ import annotations
@@ -38,13 +38,19 @@ from oll.curriculum import Curriculum
 from oll.study import StudyError, mean_se
 
 
-def budgeted(curriculum: Curriculum, generations: Mapping[str, int]) -> Curriculum:
-    """The curriculum with ``generations`` ({layer: n}) set on its layers."""
+def _relayered(curriculum: Curriculum, edit) -> Curriculum:
+    """The curriculum (its variants dropped) with every named layer's spec replaced by
+    ``edit(layer spec)``."""
     spec = dict(curriculum.spec)
-    spec["layers"] = [dict(x, generations=int(generations[x["name"]]))
-                      if x.get("name") in generations else dict(x) for x in spec["layers"]]
+    spec["layers"] = [edit(dict(x)) if "name" in x else dict(x) for x in spec["layers"]]
     spec.pop("variants", None)
     return Curriculum.from_dict(spec, blocks=dict(curriculum.registry.blocks))
+
+
+def budgeted(curriculum: Curriculum, generations: Mapping[str, int]) -> Curriculum:
+    """The curriculum with ``generations`` ({layer: n}) set on its layers."""
+    return _relayered(curriculum, lambda x: dict(x, generations=int(generations[x["name"]]))
+                      if x["name"] in generations else x)
 
 
 def evaluations(curriculum: Curriculum) -> int:
@@ -115,10 +121,12 @@ def run_learner_study(structures: Mapping[str, Curriculum], learners: Mapping[st
                     progress, merge_evaluations, heldout_seed, deadline)
         if out is None:  # stopped by the deadline
             return None
-        heldout = dict(zip(out, final_fitness(cur, finals[sname], [v[0] for v in out.values()],
-                                              heldout_seed))) if not batched else {
-            k: v[2] for k, v in out.items()}
-        for (lname, seed), (store, histories, *_) in out.items():
+        if batched:  # the final layer study's held-out fitness of each run's store
+            heldout = {run: v[2] for run, v in out.items()}
+        else:
+            heldout = dict(zip(out, final_fitness(cur, finals[sname],
+                                                  [v[0] for v in out.values()], heldout_seed)))
+        for (lname, seed), (_, histories, *_) in out.items():
             label = f"{sname}/{lname}/s{seed}"
             evals, best, offset = [], [], 0
             for layer in cur.order:
@@ -180,11 +188,8 @@ def _train_one_by_one(cur, learners, seeds, run_dir, checkpoint_every, progress,
 def with_optimizer(curriculum: Curriculum, optimizer: Mapping) -> Curriculum:
     """The curriculum with ``optimizer`` as every layer's optimiser config under the layer's
     own entries (what ``run_curriculum(optimizer=...)`` gives each layer)."""
-    spec = dict(curriculum.spec)
-    spec["layers"] = [dict(x, optimizer={**dict(optimizer), **dict(x.get("optimizer") or {})})
-                      if "name" in x else dict(x) for x in spec["layers"]]
-    spec.pop("variants", None)
-    return Curriculum.from_dict(spec, blocks=dict(curriculum.registry.blocks))
+    return _relayered(curriculum, lambda x: dict(
+        x, optimizer={**dict(optimizer), **dict(x.get("optimizer") or {})}))
 
 
 def _train_batched(cur, learners, seeds, run_dir, checkpoint_every, progress, merge,
