@@ -90,8 +90,7 @@ def _runs(results):
     return json.loads(json.dumps(results["runs"]))
 
 
-@pytest.mark.parametrize("merge", [False, True])
-def test_batched_study_runs_the_same_searches_as_one_by_one(tmp_path, merge):
+def test_batched_study_runs_the_same_searches_as_one_by_one(tmp_path):
     """Every layer's learners and seeds in one program, each run on its own store, ends
     where the one-by-one runs end: the analytic domain is bit-identical merged or not."""
     s = cherubini_budgets({"layered": curriculum("synthetic", population=4),
@@ -99,14 +98,16 @@ def test_batched_study_runs_the_same_searches_as_one_by_one(tmp_path, merge):
                           per_parameter=1)
     learners = {"cma_es": {"strategy": "CMA_ES"}, "nelder_mead": {"strategy": "NelderMead"}}
     one = run_learner_study(s, learners, [0, 1], str(tmp_path / "one"))
-    batched = run_learner_study(s, learners, [0, 1], str(tmp_path / "batched"), batched=True,
-                                merge_evaluations=merge)
-    assert _runs(batched) == _runs(one)
-    assert batched["table"] == one["table"]
+    for merge in (False, True):
+        batched = run_learner_study(s, learners, [0, 1], str(tmp_path / f"batched{merge}"),
+                                    batched=True, merge_evaluations=merge)
+        assert _runs(batched) == _runs(one), merge
+        assert batched["table"] == one["table"]
     # one study folder per structure and layer, with every learner and seed in it
-    layers = sorted(p.name for p in (tmp_path / "batched" / "layered").iterdir())
+    layers = sorted(p.name for p in (tmp_path / "batchedTrue" / "layered").iterdir())
     assert layers == ["Joint", "Sub_A", "Sub_B"]
-    study = json.loads((tmp_path / "batched" / "layered" / "Joint" / "results.json").read_text())
+    study = json.loads((tmp_path / "batchedTrue" / "layered" / "Joint" / "results.json")
+                       .read_text())
     assert set(study["runs"]) == {f"{a}/s{b}" for a in learners for b in (0, 1)}
 
 
