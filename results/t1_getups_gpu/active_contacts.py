@@ -8,16 +8,14 @@ It wraps ``envs.booster.tasks.common.rollout`` so that every cycle's record also
 touching contacts, and prints one line.
 """
 import sys
-from pathlib import Path
 
 import jax
 import jax.numpy as jnp
 import numpy as np
+from anatomy_c import T1_CURRICULUM  # this folder's tools share it (run as a script here)
 
 from envs.booster.tasks import common
 from envs.tasks.build import build_layer
-
-T1_CURRICULUM = str(Path(__file__).resolve().parents[2] / "configs/curriculum/t1.yaml")
 
 SEEN = []
 _ROLLOUT = common.rollout
