@@ -12,12 +12,13 @@
 # a call stopped by its time limit exits 0 after a checkpoint and the next call resumes.
 # The summary (results.json, study.md, curves/learners.png) goes to
 # results/studies/cherubini_attack/ once the study is complete; everything to
-# $OUT/cherubini_gpu.tgz (the compile cache apart, $OUT/cherubini_jaxcache.tgz).
+# $OUT/cherubini_gpu.tgz. The compile cache lives outside the run folder (runs/jaxcache/cherubini),
+# so a carried run folder does not wipe it: on a warm machine the next call's compiles hit it.
 set -u
 deadline=$(( $(date +%s) + ${1:-540} ))
 root=runs/studies/cherubini_attack
 mkdir -p "$root"
-export PYTHONUNBUFFERED=1 JAX_COMPILATION_CACHE_DIR=$(realpath -m "$root")/jaxcache
+export PYTHONUNBUFFERED=1 JAX_COMPILATION_CACHE_DIR=$PWD/runs/jaxcache/cherubini
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader | tee "$OUT/card.txt"
 left=$(( deadline - $(date +%s) - 20 ))
 t0=$(date +%s)  # (not /usr/bin/time: it dies at SIGTERM and orphans the trainer)
@@ -26,4 +27,4 @@ timeout -s TERM -k 30 "$left" python3 scripts/learner_study.py cherubini_attack 
 rc=$?; echo "$(( $(date +%s) - t0 ))_s_wall" >>"$root.time"
 echo "== rc=$rc"; tail -25 "$root.log"
 tar czf "$OUT/cherubini_gpu.tgz" --exclude=jaxcache "$root" "$root".* results/studies/cherubini_attack 2>/dev/null
-tar czf "$OUT/cherubini_jaxcache.tgz" -C "$root" jaxcache 2>/dev/null || true
+du -sh "$JAX_COMPILATION_CACHE_DIR" 2>/dev/null || true
