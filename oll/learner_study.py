@@ -35,7 +35,7 @@ import numpy as np
 
 from oll import tasks as task_registry
 from oll.curriculum import Curriculum
-from oll.study import StudyError, mean_se
+from oll.study import DEFERRED, StudyError, mean_se
 
 
 def _relayered(curriculum: Curriculum, edit) -> Curriculum:
@@ -100,27 +100,47 @@ def run_learner_study(structures: Mapping[str, Curriculum], learners: Mapping[st
                       at_once: str | None = None, heldout_seed: int = 1,
                       checkpoint_every: int = 10, progress: bool = False,
                       batched: bool = False, merge_evaluations: bool = True,
-                      deadline=None) -> dict | None:
+                      deadline=None, heldout: bool = True,
+                      first: str | None = None) -> dict | None:
     """Run every structure x learner x seed (see the module docstring) and summarise.
 
     ``layered`` / ``at_once`` name the two structures whose gain is reported (default: the
     first and the second). ``batched``: every layer's runs in one program (module
     docstring). ``deadline`` (``oll.deadline.Deadline``) stops the call between epochs, each
-    checkpointed; it then returns None, and the same call resumes. Otherwise returns the
-    results dict also written to ``results.json``."""
+    checkpointed; it then returns None, and the same call resumes. ``heldout=False``
+    (batched only) trains every structure as far as it goes without a held-out evaluation:
+    a structure stops at the first layer study whose generations are done
+    (``run_study(heldout=False)``), the call returns None, and the same call with
+    ``heldout=True``, e.g. on a CPU, evaluates and goes on. Otherwise returns the results
+    dict also written to ``results.json``. ``first`` names a structure to train before the
+    others (e.g. the one whose compile a warm machine's cache should hold for the next
+    call); the results do not depend on the order."""
     if not structures or not learners or not seeds:
         raise StudyError("a learner study needs structures, learners and seeds")
+    if not heldout and not batched:
+        raise StudyError("heldout=False defers the layer studies' held-out evaluations; "
+                         "it needs batched=True")
     totals = {n: evaluations(c) for n, c in structures.items()}
     if len(set(totals.values())) != 1:
         raise StudyError(f"structures must have equal budgets in evaluations, got {totals}")
     finals = {n: c.order[-1] for n, c in structures.items()}
-    runs, curves = {}, {}
-    for sname, cur in structures.items():
-        train = _train_batched if batched else _train_one_by_one
-        out = train(cur, learners, seeds, os.path.join(run_dir, sname), checkpoint_every,
-                    progress, merge_evaluations, heldout_seed, deadline)
+    if first is not None and first not in structures:
+        raise StudyError(f"first: unknown structure {first!r}; structures: {list(structures)}")
+    runs, curves, deferred = {}, {}, False
+    for sname in sorted(structures, key=lambda n: n != first):  # stable: first, then as given
+        cur = structures[sname]
+        if batched:
+            out = _train_batched(cur, learners, seeds, os.path.join(run_dir, sname),
+                                 checkpoint_every, progress, merge_evaluations, heldout_seed,
+                                 deadline, heldout)
+        else:
+            out = _train_one_by_one(cur, learners, seeds, os.path.join(run_dir, sname),
+                                    checkpoint_every, progress, deadline)
         if out is None:  # stopped by the deadline
             return None
+        if out is DEFERRED:  # the other structures go on as far as they can
+            deferred = True
+            continue
         if batched:  # the final layer study's held-out fitness of each run's store
             heldout = {run: v[2] for run, v in out.items()}
         else:
@@ -139,6 +159,8 @@ def run_learner_study(structures: Mapping[str, Curriculum], learners: Mapping[st
                            "evaluations": offset,
                            "heldout": heldout[(lname, seed)],
                            "final_best_so_far": histories[finals[sname]][-1]["best_so_far"]}
+    if deferred:
+        return None
     names = list(structures)
     layered = layered or names[0]
     at_once = at_once or (names[1] if len(names) > 1 else None)
@@ -167,8 +189,7 @@ def run_learner_study(structures: Mapping[str, Curriculum], learners: Mapping[st
     return results
 
 
-def _train_one_by_one(cur, learners, seeds, run_dir, checkpoint_every, progress, _merge,
-                      _heldout_seed, deadline):
+def _train_one_by_one(cur, learners, seeds, run_dir, checkpoint_every, progress, deadline):
     """{(learner, seed): (final store, {layer: rows})}, each run an ordinary training run in
     ``run_dir/<learner>/s<seed>``; None if the deadline stopped one."""
     from oll.runner import run_curriculum
@@ -193,7 +214,7 @@ def with_optimizer(curriculum: Curriculum, optimizer: Mapping) -> Curriculum:
 
 
 def _train_batched(cur, learners, seeds, run_dir, checkpoint_every, progress, merge,
-                   heldout_seed, deadline):
+                   heldout_seed, deadline, heldout=True):
     """The same runs as ``_train_one_by_one``, layer by layer: one study per layer
     (``run_dir/<layer>``), every learner a variant and every run on its own store. Each run's
     held-out fitness is the final layer's study's (``heldout_mean``: the same batched
@@ -203,7 +224,9 @@ def _train_batched(cur, learners, seeds, run_dir, checkpoint_every, progress, me
     With a ``deadline``, a layer study starts only if the time left holds the longest
     overhead (build, compile, held-out evaluation) of the layer studies this call has run,
     plus its longest epoch: a compile is not foreseen by the epochs alone. The first
-    layer study of a call always starts (a finished one costs little)."""
+    layer study of a call always starts (a finished one costs little). ``heldout=False``:
+    ``DEFERRED`` once a layer study's generations are done without its held-out
+    evaluation (later layers need its stores)."""
     from oll.study import run_study
 
     variants = {lname: with_optimizer(cur, opt) for lname, opt in learners.items()}
@@ -221,7 +244,9 @@ def _train_batched(cur, learners, seeds, run_dir, checkpoint_every, progress, me
         r = run_study(variants, layer, seeds, os.path.join(run_dir, layer),
                       checkpoint_every=checkpoint_every, heldout_seed=heldout_seed,
                       merge_evaluations=merge, deadline=deadline, stores=stores,
-                      progress_fn=report)
+                      progress_fn=report, heldout=heldout)
+        if r.stopped == DEFERRED:
+            return DEFERRED
         if r.stopped:
             return None
         overhead = max(overhead, r.overhead_s)

@@ -49,6 +49,9 @@ from oll.runner import _digest, check_search_finite, in_bounds, layer_search, se
 
 # what a study reports per run and variant; the figure's default
 FINAL_METRICS = ("best_so_far", "heldout_mean")
+# StudyResult.stopped of a study whose generations are done, its held-out evaluation left
+# to a later call (run_study(heldout=False))
+DEFERRED = "held-out evaluation deferred"
 
 
 class StudyError(ValueError):
@@ -61,7 +64,7 @@ class StudyResult:
     variants: dict  # variant -> {metric: {mean, se, n, values}}
     history: dict  # "variant/s<seed>" -> per-generation rows
     run_dir: str
-    stopped: str | None = None  # why a deadline ended the call early (oll.deadline)
+    stopped: str | None = None  # why a deadline ended the call early (oll.deadline), or DEFERRED
     stores: dict = dataclasses.field(default_factory=dict)  # run label -> full vector
     overhead_s: float = 0.0  # this call's seconds outside generations (build, compile, finish)
 
@@ -95,7 +98,8 @@ def run_study(curricula: Mapping[str, Curriculum], layer: str, seeds: Sequence[i
               stop_after_generations: int | None = None,
               files: dict | None = None, merge_evaluations: bool = True,
               deadline: Deadline | None = None,
-              stores: Mapping[str, Mapping[int, np.ndarray]] | None = None) -> StudyResult:
+              stores: Mapping[str, Mapping[int, np.ndarray]] | None = None,
+              heldout: bool = True) -> StudyResult:
     """Train ``layer`` of every curriculum in ``curricula`` ({variant: Curriculum}) once per
     seed, all runs in one program (see the module docstring).
 
@@ -118,6 +122,13 @@ def run_study(curricula: Mapping[str, Curriculum], layer: str, seeds: Sequence[i
 
     ``deadline`` (``oll.deadline.Deadline``) ends the call between epochs, right after an
     epoch's checkpoint (``StudyResult.stopped`` says why); the same call resumes.
+
+    ``heldout=False`` leaves the held-out evaluation to a later call: once the generations
+    are done the call ends at the last checkpoint with ``stopped == DEFERRED``, and the same
+    call with ``heldout=True`` (on another machine, e.g. a CPU) evaluates from it. On a
+    GPU the held-out evaluation is mostly a compile of its own (about 90 s for a kick
+    behaviour), which costs less on a CPU than scarce device time. A study already
+    finished returns its results either way.
     """
     if not curricula:
         raise StudyError("a study needs at least one variant")
@@ -164,7 +175,8 @@ def run_study(curricula: Mapping[str, Curriculum], layer: str, seeds: Sequence[i
             study = _Study(curricula, layer, seeds, theta, optimizer, generations,
                            merge_evaluations, stores)
             result = study.run(run_dir, folder, ckpt, identity, checkpoint_every, heldout_seed,
-                               progress_fn, stop_after_generations, files or {}, deadline)
+                               progress_fn, stop_after_generations, files or {}, deadline,
+                               heldout)
         finally:
             ckpt.close()
     result.overhead_s = time.perf_counter() - t0 - study.epochs_wall
@@ -366,7 +378,7 @@ class _Study:
 
     # -- host loop -----------------------------------------------------------------------------
     def run(self, run_dir, folder, ckpt, identity, checkpoint_every, heldout_seed,
-            progress_fn, stop_after_generations, files, deadline=None):
+            progress_fn, stop_after_generations, files, deadline=None, heldout=True):
         theta = self.arms[0].opt.problem.base  # only a template for the store's shape
         states = self.init(theta)
         labels = [[run_label(a.variant, s) for s in self.seeds] for a in self.arms]
@@ -411,10 +423,13 @@ class _Study:
                 break
         done = _generation(states) >= self.generations
         results = {"runs": {}, "variants": {}}
-        if done:  # a study finished in an earlier call keeps its results (no re-evaluation)
-            results = (self._finished(run_dir, history) if ran == 0 else None) or \
-                self._finish(run_dir, states, history, heldout_seed)
         stopped = deadline.reason if deadline is not None and not done else None
+        if done:  # a study finished in an earlier call keeps its results (no re-evaluation)
+            results = (self._finished(run_dir, history) if ran == 0 else None)
+            if results is None and not heldout:
+                results, stopped = {"runs": {}, "variants": {}}, DEFERRED
+            elif results is None:
+                results = self._finish(run_dir, states, history, heldout_seed)
         return StudyResult(results["runs"], results["variants"], history, run_dir, stopped,
                            results.get("stores", {}))
 

@@ -9,6 +9,9 @@ study.md, curves/learners.png) to results/studies/<name>/ unless --out is given.
 ``--batched`` / ``--one-by-one`` override the study file's ``batched`` (every layer's
 learners and seeds in one program, or each run alone); ``--time-limit-s`` stops between
 epochs, each checkpointed (exit 0, no summary yet), and the same command resumes.
+``--defer-heldout`` (batched) trains without the layer studies' held-out evaluations, each
+mostly a compile of its own: the generations on a GPU, then the same command without it on a
+CPU evaluates and writes the summary.
 """
 import argparse
 import os
@@ -32,6 +35,11 @@ def main(argv=None):
     ap.add_argument("--time-limit-s", type=float, help="stop between epochs after this long")
     ap.add_argument("--checkpoint-every", type=int, default=10, metavar="N",
                     help="generations between checkpoints (and deadline checks)")
+    ap.add_argument("--defer-heldout", action="store_true",
+                    help="stop each layer study before its held-out evaluation (batched); "
+                         "the same command without it evaluates")
+    ap.add_argument("--first", metavar="STRUCTURE",
+                    help="train this structure of the study before the others")
     args = ap.parse_args(argv)
     if args.checkpoint_every < 1:
         ap.error(f"--checkpoint-every must be >= 1, got {args.checkpoint_every}")
@@ -52,6 +60,8 @@ def main(argv=None):
     run_dir = args.run_dir or os.path.join("runs", "studies", args.name)
     out = args.out or os.path.join("results", "studies", args.name)
     batched = spec["batched"] if args.batched is None else args.batched
+    if args.defer_heldout and not batched:
+        ap.error("--defer-heldout needs a batched study (--batched)")
     try:
         with Deadline(args.time_limit_s, catch_sigterm=True) as deadline:
             results = run_learner_study(spec["structures"], spec["learners"],
@@ -59,9 +69,14 @@ def main(argv=None):
                                         heldout_seed=spec["heldout_seed"],
                                         progress=args.progress, batched=batched,
                                         checkpoint_every=args.checkpoint_every,
-                                        deadline=deadline)
+                                        deadline=deadline, heldout=not args.defer_heldout,
+                                        first=args.first)
     except (StudyError, CheckpointError, CurriculumError, OptimizerError, TaskError) as e:
         raise SystemExit(f"error: {e}") from e
+    if results is None and deadline.reason is None:  # only deferred evaluations stopped it
+        print(f"trained as far as the deferred held-out evaluations allow; the same command "
+              f"without --defer-heldout evaluates and goes on ({run_dir})")
+        return None
     if results is None:
         print(f"stopped ({deadline.reason}) after a checkpoint; the same command resumes "
               f"({run_dir})")

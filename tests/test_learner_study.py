@@ -165,6 +165,9 @@ def test_cli_runs_batched_stops_at_its_time_limit_and_resumes(tmp_path, capsys):
     assert cli.main(args + ["--time-limit-s", "1e-6"]) is None  # one epoch, then the limit
     assert "stopped (time limit)" in capsys.readouterr().out
     assert not (tmp_path / "out").exists()
+    assert cli.main(args + ["--defer-heldout"]) is None  # Sub_A and All trained, not evaluated
+    assert "without --defer-heldout evaluates" in capsys.readouterr().out
+    assert not (tmp_path / "runs" / "layered" / "Sub_A" / "results.json").exists()
     res = cli.main(args)
     assert set(res["table"]) == {"simple_ga", "nelder_mead", "policy_gradient", "cma_es"}
     assert (tmp_path / "out" / "study.md").read_text().startswith("| learner |")
@@ -173,6 +176,43 @@ def test_cli_runs_batched_stops_at_its_time_limit_and_resumes(tmp_path, capsys):
     with pytest.raises(SystemExit):
         cli.main(args + ["--checkpoint-every", "0"])
     assert "--checkpoint-every must be >= 1" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        cli.main(args[:3] + ["--one-by-one", "--defer-heldout"] + args[4:])
+    assert "--defer-heldout needs a batched study" in capsys.readouterr().err
+
+
+def test_deferred_heldout_trains_every_structure_then_a_later_call_evaluates(tmp_path,
+                                                                            monkeypatch):
+    """heldout=False: each structure trains up to its first layer study whose generations
+    are done, without any held-out evaluation; the calls with it evaluate from the last
+    checkpoints and end where an uninterrupted study ends."""
+    import oll.optimize
+    import oll.study
+
+    s = cherubini_budgets({"layered": curriculum("synthetic", population=4),
+                           "at_once": curriculum("synthetic_at_once", population=4)},
+                          per_parameter=1)
+    learners = {"cma_es": {"strategy": "CMA_ES"}, "nelder_mead": {"strategy": "NelderMead"}}
+    full = run_learner_study(s, learners, [0, 1], str(tmp_path / "full"), batched=True)
+    cut = str(tmp_path / "cut")
+    with monkeypatch.context() as m:
+        m.setattr(oll.study._Study, "heldout", lambda *a: pytest.fail("evaluated"))
+        assert run_learner_study(s, learners, [0, 1], cut, batched=True, heldout=False,
+                                 first="at_once") is None
+    assert sorted(p.name for p in (tmp_path / "cut" / "layered").iterdir()) == ["Sub_A"]
+    for study in ("layered/Sub_A", "at_once/All"):
+        assert (tmp_path / "cut" / study / "checkpoints").is_dir()
+        assert not (tmp_path / "cut" / study / "results.json").exists()
+    # deferring again finds nothing more to train before Sub_A's evaluation
+    with monkeypatch.context() as m:
+        m.setattr(oll.optimize.LayerOptimizer, "update", lambda *a: pytest.fail("trained"))
+        assert run_learner_study(s, learners, [0, 1], cut, batched=True,
+                                 heldout=False) is None
+    assert _runs(run_learner_study(s, learners, [0, 1], cut, batched=True)) == _runs(full)
+    with pytest.raises(StudyError, match="needs batched=True"):
+        run_learner_study(s, learners, [0], str(tmp_path / "x"), heldout=False)
+    with pytest.raises(StudyError, match="first: unknown structure 'nope'"):
+        run_learner_study(s, learners, [0], str(tmp_path / "x"), first="nope")
 
 
 def test_a_finished_batched_study_is_not_evaluated_again(tmp_path, monkeypatch):

@@ -14,6 +14,9 @@
 # results/studies/cherubini_attack/ once the study is complete; everything to
 # $OUT/cherubini_gpu.tgz. The compile cache lives outside the run folder (runs/jaxcache/cherubini),
 # so a carried run folder does not wipe it: on a warm machine the next call's compiles hit it.
+# EXTRA passes learner_study.py flags, e.g. EXTRA="--defer-heldout --first at_once": train
+# the all-at-once structure first and leave every held-out evaluation to a CPU (the same
+# command there, without EXTRA).
 set -u
 deadline=$(( $(date +%s) + ${1:-540} ))
 root=runs/studies/cherubini_attack
@@ -23,7 +26,7 @@ nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader | 
 left=$(( deadline - $(date +%s) - 20 ))
 t0=$(date +%s)  # (not /usr/bin/time: it dies at SIGTERM and orphans the trainer)
 timeout -s TERM -k 30 "$left" python3 scripts/learner_study.py cherubini_attack \
-  --run-dir "$root" --progress --checkpoint-every 5 --time-limit-s $(( left - 60 )) ${EXTRA:-} >>"$root.log" 2>&1
+  --run-dir "$root" --progress --checkpoint-every 5 --time-limit-s $(( left - 30 )) ${EXTRA:-} >>"$root.log" 2>&1
 rc=$?; echo "$(( $(date +%s) - t0 ))_s_wall" >>"$root.time"
 echo "== rc=$rc"; tail -25 "$root.log"
 tar czf "$OUT/cherubini_gpu.tgz" --exclude=jaxcache "$root" "$root".* results/studies/cherubini_attack 2>/dev/null
