@@ -22,6 +22,7 @@ generations: null
 train_ancestors: false
 init_params: []
 heldout_seed: 1
+heldout: true            # false: stop before the held-out evaluation (a GPU call); true evaluates
 checkpoint_every: 10
 time_limit_s: null       # stop between epochs (each checkpointed); SIGTERM likewise
 progress: true
@@ -46,6 +47,6 @@ hydra:
     chdir: false
     config:
       override_dirname:
-        exclude_keys: [progress, checkpoint_every, run_dir, time_limit_s]
+        exclude_keys: [progress, checkpoint_every, run_dir, time_limit_s, heldout]
   run:
     dir: studies/leottau/${layer}/${hydra.job.override_dirname}

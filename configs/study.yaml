@@ -20,6 +20,7 @@ generations: null        # the layer's budget (must agree across variants) unles
 train_ancestors: true    # learn the layers it builds on first (seed 0), in <run_dir>/ancestors
 init_params: []          # parameter files applied onto the defaults (then the ancestors run)
 heldout_seed: 1          # scenarios on which each run's final search mean is evaluated again
+heldout: true            # false: stop before the held-out evaluation (a GPU call); true evaluates
 checkpoint_every: 10
 time_limit_s: null       # stop between epochs (each checkpointed) before this many seconds
                          # have passed; SIGTERM stops the same way (oll/deadline.py)
@@ -40,6 +41,6 @@ hydra:
     chdir: false
     config:
       override_dirname:
-        exclude_keys: [progress, checkpoint_every, run_dir, time_limit_s]
+        exclude_keys: [progress, checkpoint_every, run_dir, time_limit_s, heldout]
   run:
     dir: studies/${oc.select:curriculum.name,unnamed}/${layer}/${hydra.job.override_dirname}

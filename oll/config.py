@@ -216,6 +216,7 @@ STUDY_CHECKS = {
     "generations": _int_at_least(1, null_ok=True),
     "heldout_seed": VALUE_CHECKS["seed"],
     "train_ancestors": (_is_bool, "true or false"),
+    "heldout": (_is_bool, "true or false"),
 }
 
 

@@ -7,7 +7,8 @@
 
 The study folder holds results.json, study.md (final fitness, mean +- s.e. per variant),
 metrics.jsonl, params/<variant>.s<seed>.txt and curves/study.png; running the same command
-again resumes it. The layers the studied layer builds on are learned first (seed 0) in
+again resumes it (``heldout=false`` stops once the generations are done, before the held-out
+evaluation, which the same command with ``heldout=true`` then runs). The layers the studied layer builds on are learned first (seed 0) in
 <run_dir>/ancestors unless ``train_ancestors=false``. With ``tradeoff:`` set (configs/
 leottau.yaml) it also writes tradeoff.json / tradeoff.md / curves/tradeoff.png (oll.tradeoff:
 final index against time to threshold).
@@ -29,7 +30,7 @@ def study(cfg: DictConfig):
     from oll.deadline import Deadline
     from oll.optimize import OptimizerError
     from oll.params import ParamError
-    from oll.study import StudyError, run_ancestors_then_study
+    from oll.study import DEFERRED, StudyError, run_ancestors_then_study
     from oll.tasks import TaskError, set_task_packages
     from oll.tradeoff import check_spec, write_tradeoff
 
@@ -65,12 +66,17 @@ def study(cfg: DictConfig):
                 curricula, cfg.layer, list(cfg.seeds), cfg.run_dir, init_theta=init,
                 train_ancestors=cfg.train_ancestors, generations=cfg.generations,
                 checkpoint_every=cfg.checkpoint_every, optimizer=optimizer,
-                heldout_seed=cfg.heldout_seed, progress_fn=progress, deadline=deadline,
+                heldout_seed=cfg.heldout_seed, heldout=cfg.heldout, progress_fn=progress,
+                deadline=deadline,
                 files={"config_resolved.yaml": OmegaConf.to_yaml(cfg, resolve=True)})
     except (CurriculumError, ParamError, TaskError, CheckpointError, OptimizerError,
             StudyError) as e:
         raise SystemExit(f"error: {e}") from e
     print(f"study directory: {cfg.run_dir}")
+    if result.stopped == DEFERRED:
+        print("generations done, held-out evaluation deferred: the same command with "
+              "heldout=true evaluates (e.g. on a CPU)")
+        return result
     if result.stopped:
         print(f"stopped by the {result.stopped} after a checkpoint; the same command resumes")
         return result

@@ -171,6 +171,13 @@ def test_study_script(tmp_path):
     res = json.loads((tmp_path / "ok" / "results.json").read_text())
     assert set(res["runs"]) == {"seam/s0", "seam/s1", "sll/s0", "sll/s1"}
     assert (tmp_path / "ok" / "ancestors" / "params" / "all.txt").exists()
+    deferred = run("seeds=[0]", "generations=3", "budget.generations=4", "variants=[seam]",
+                   "heldout=false", f"run_dir={tmp_path / 'deferred'}")
+    assert deferred.returncode == 0 and "evaluation deferred" in deferred.stdout
+    assert not (tmp_path / "deferred" / "results.json").exists()
+    assert run("seeds=[0]", "generations=3", "budget.generations=4", "variants=[seam]",
+               f"run_dir={tmp_path / 'deferred'}").returncode == 0
+    assert (tmp_path / "deferred" / "results.json").exists()
 
 
 def test_a_time_limit_stops_the_study_and_its_ancestors_after_a_checkpoint(tmp_path, store):
@@ -195,3 +202,22 @@ def test_a_time_limit_stops_the_study_and_its_ancestors_after_a_checkpoint(tmp_p
                                    checkpoint_every=5, deadline=EpochsThenStop(1))
     assert anc.stopped == "time limit" and anc.runs == {}
     assert not (tmp_path / "anc" / "run.json").exists()  # the study itself not begun
+
+
+def test_a_deferred_heldout_evaluation_runs_in_a_later_call(tmp_path, store):
+    """heldout=False ends the call at the last checkpoint once the generations are done;
+    the next call evaluates from it and ends where an uninterrupted study ends, and a
+    finished study returns its results whatever the flag."""
+    from oll.study import DEFERRED
+
+    curs = variants("seam", "sll")
+    kw = dict(init_theta=store, generations=8, checkpoint_every=4)
+    ref = run_study(curs, "Joint", [0, 1], str(tmp_path / "ref"), **kw)
+    d = str(tmp_path / "cut")
+    part = run_study(curs, "Joint", [0, 1], d, heldout=False, **kw)
+    assert part.stopped == DEFERRED and part.runs == {}
+    assert not (tmp_path / "cut" / "results.json").exists()
+    done = run_study(curs, "Joint", [0, 1], d, **kw)
+    assert done.stopped is None and done.runs == ref.runs
+    again = run_study(curs, "Joint", [0, 1], d, heldout=False, **kw)
+    assert again.stopped is None and again.runs == ref.runs
