@@ -142,10 +142,10 @@ def run_learner_study(structures: Mapping[str, Curriculum], learners: Mapping[st
             deferred = True
             continue
         if batched:  # the final layer study's held-out fitness of each run's store
-            heldout = {run: v[2] for run, v in out.items()}
+            scores = {run: v[2] for run, v in out.items()}
         else:
-            heldout = dict(zip(out, final_fitness(cur, finals[sname],
-                                                  [v[0] for v in out.values()], heldout_seed)))
+            scores = dict(zip(out, final_fitness(cur, finals[sname],
+                                                 [v[0] for v in out.values()], heldout_seed)))
         for (lname, seed), (_, histories, *_) in out.items():
             label = f"{sname}/{lname}/s{seed}"
             evals, best, offset = [], [], 0
@@ -157,7 +157,7 @@ def run_learner_study(structures: Mapping[str, Curriculum], learners: Mapping[st
             curves[label] = {"evaluations": evals, "best_so_far": best}
             runs[label] = {"structure": sname, "learner": lname, "seed": int(seed),
                            "evaluations": offset,
-                           "heldout": heldout[(lname, seed)],
+                           "heldout": scores[(lname, seed)],
                            "final_best_so_far": histories[finals[sname]][-1]["best_so_far"]}
     if deferred:
         return None

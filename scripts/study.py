@@ -8,8 +8,9 @@
 The study folder holds results.json, study.md (final fitness, mean +- s.e. per variant),
 metrics.jsonl, params/<variant>.s<seed>.txt and curves/study.png; running the same command
 again resumes it (``heldout=false`` stops once the generations are done, before the held-out
-evaluation, which the same command with ``heldout=true`` then runs). The layers the studied layer builds on are learned first (seed 0) in
-<run_dir>/ancestors unless ``train_ancestors=false``. With ``tradeoff:`` set (configs/
+evaluation, which the same command with ``heldout=true`` then runs). The layers the studied
+layer builds on are learned first (seed 0) in <run_dir>/ancestors unless
+``train_ancestors=false``. With ``tradeoff:`` set (configs/
 leottau.yaml) it also writes tradeoff.json / tradeoff.md / curves/tradeoff.png (oll.tradeoff:
 final index against time to threshold).
 """

@@ -209,6 +209,15 @@ def test_deferred_heldout_trains_every_structure_then_a_later_call_evaluates(tmp
         assert run_learner_study(s, learners, [0, 1], cut, batched=True,
                                  heldout=False) is None
     assert _runs(run_learner_study(s, learners, [0, 1], cut, batched=True)) == _runs(full)
+    # a structure finished before does not undo the deferral of the next one
+    late = str(tmp_path / "late")
+    run_learner_study({"layered": s["layered"]}, learners, [0, 1], late, batched=True)
+    with monkeypatch.context() as m:
+        m.setattr(oll.study._Study, "heldout", lambda *a: pytest.fail("evaluated"))
+        assert run_learner_study(s, learners, [0, 1], late, batched=True,
+                                 heldout=False) is None
+    assert not (tmp_path / "late" / "at_once" / "All" / "results.json").exists()
+    assert _runs(run_learner_study(s, learners, [0, 1], late, batched=True)) == _runs(full)
     with pytest.raises(StudyError, match="needs batched=True"):
         run_learner_study(s, learners, [0], str(tmp_path / "x"), heldout=False)
     with pytest.raises(StudyError, match="first: unknown structure 'nope'"):
