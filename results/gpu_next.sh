@@ -21,9 +21,11 @@
 # 2. With the time left, the ball walk layers (issue 16's PositionToDribble, then
 #    ApproachToKick) in runs/walk_ball, set up once from the committed run (generation 30):
 #    cp -r results/walk_runs/ball_h200_2026-12-24/walk_ball runs/walk_ball
-# Beside these (its own command, see its README): the Cherubini learner study, resumed from
-# results/studies/cherubini_attack_h200_2026-12-25 (Attack_Kick and the all-at-once
-# layer left, about 1,100 s of device time).
+# Beside these (their own commands, see their headers and READMEs): the Cherubini learner
+# study, resumed from results/studies/cherubini_attack_h200_2026-12-25 (Attack_Kick and the
+# all-at-once layer left: about 1,000 s of device time with EXTRA="--defer-heldout", the
+# held-out evaluations then on a CPU), and the kickoff chain at the paper's budget
+# (results/kickoff/gpu_kickoff.sh: about 20 min of generations, projected).
 # Each step stops at its time limit after a checkpoint and resumes in the next call: on a
 # warm machine the run folders stay there (carry only .whl); on a fresh one carry them
 # back (without their jaxcache when the carry is tight: 64 MiB with the ~38 MB of wheels).
