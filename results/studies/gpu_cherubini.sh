@@ -25,18 +25,13 @@ mkdir -p "$root"
 export PYTHONUNBUFFERED=1 JAX_COMPILATION_CACHE_DIR=$PWD/runs/jaxcache/cherubini
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader | tee "$OUT/card.txt"
 left=$(( deadline - $(date +%s) - 20 ))
-# a snapshot of the run folder every 60 s ($OUT/cherubini_gpu.partial.tgz, replaced whole by
-# mv): the device may grant less time than asked (a late start on the session's last
-# seconds), and what is under $OUT when it stops the command still comes back
-( while sleep 60; do
-    tar czf "$OUT/.partial.tgz" --exclude=jaxcache "$root" "$root".* 2>/dev/null &&
-      mv "$OUT/.partial.tgz" "$OUT/cherubini_gpu.partial.tgz"
-  done ) & snap=$!
+source "$(dirname "$0")/../snapshot.sh"
+snapshot_start cherubini_gpu "$root"
 t0=$(date +%s)  # (not /usr/bin/time: it dies at SIGTERM and orphans the trainer)
 timeout -s TERM -k 30 "$left" python3 scripts/learner_study.py cherubini_attack \
   --run-dir "$root" --progress --checkpoint-every 5 --time-limit-s $(( left - 30 )) ${EXTRA:-} >>"$root.log" 2>&1
-rc=$?; pkill -P $snap 2>/dev/null; kill $snap 2>/dev/null; echo "$(( $(date +%s) - t0 ))_s_wall" >>"$root.time"
+rc=$?; echo "$(( $(date +%s) - t0 ))_s_wall" >>"$root.time"
 echo "== rc=$rc"; tail -25 "$root.log"
 tar czf "$OUT/cherubini_gpu.tgz" --exclude=jaxcache "$root" "$root".* results/studies/cherubini_attack 2>/dev/null
-rm -f "$OUT/cherubini_gpu.partial.tgz" "$OUT/.partial.tgz"  # (the summary folder is absent until the study ends: tar's status says nothing)
+snapshot_stop cherubini_gpu  # (whatever tar's status: the summary folder is absent until the study ends)
 du -sh "$JAX_COMPILATION_CACHE_DIR" 2>/dev/null || true

@@ -27,13 +27,8 @@ layers=${LAYERS:-Walk_GoToTarget,Walk_Sprint}
 mkdir -p "$root"
 export PYTHONUNBUFFERED=1
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader | tee "$OUT/card.txt"
-# a snapshot of the run folder every 60 s ($OUT/walk_run.partial.tgz, replaced whole by mv):
-# the device may grant less time than asked, and what is under $OUT when it stops the
-# command still comes back
-( while sleep 60; do
-    tar czf "$OUT/.partial.tgz" --exclude=jaxcache "$root" "$root".* 2>/dev/null &&
-      mv "$OUT/.partial.tgz" "$OUT/walk_run.partial.tgz"
-  done ) & snap=$!
+source "$(dirname "$0")/../snapshot.sh"
+snapshot_start walk_run "$root"
 if [ "$(cat "$root.rc" 2>/dev/null)" != 0 ]; then
   left=$(( deadline - $(date +%s) - 15 ))
   t0=$(date +%s)  # (not /usr/bin/time: it dies at SIGTERM and orphans the trainer)
@@ -61,6 +56,5 @@ if [ "$(cat "$root.rc")" = 0 ]; then
     done
   done
 fi
-pkill -P $snap 2>/dev/null; kill $snap 2>/dev/null
 tar czf "$OUT/walk_run.tgz" "$root" "$root".*
-rm -f "$OUT/walk_run.partial.tgz" "$OUT/.partial.tgz"
+snapshot_stop walk_run
